@@ -1,0 +1,206 @@
+"""Independent verification of synthesized controllers.
+
+Every controller returned by :mod:`lmicontrol.synthesis` goes through
+:func:`verify_controller`: the closed loop ``F_l(P, K)`` is formed from the
+*unmodified* plant (no shifts, no scalings), its internal stability is checked
+from the eigenvalues of the full closed-loop state matrix (plant states and
+controller states, no minimal realization, so hidden unstable modes are seen),
+and its H-infinity norm is computed by two independent methods
+(:func:`~lmicontrol.analysis.norms.hinf_norm`, SLICOT AB13DD, and
+:func:`~lmicontrol.analysis.norms.hinf_norm_hamiltonian`, Hamiltonian
+bisection).
+
+Conventions (python-control ``hinfsyn`` convention)
+---------------------------------------------------
+* The plant ``P`` has inputs ``[w, u]`` and outputs ``[z, y]``; the *last*
+  ``ncon`` inputs are the controls ``u`` and the *last* ``nmeas`` outputs are the
+  measurements ``y``.
+* The controller ``K`` maps ``y`` to ``u`` with **positive feedback**,
+  ``u = K y``.  The closed loop is the lower LFT
+  ``F_l(P, K) = P11 + P12 K (I - P22 K)^-1 P21``.
+
+Public API (kept stable; used by the H-infinity and the LFT gain-scheduling
+kernels)::
+
+    closed_loop(P, K, nmeas, ncon) -> control.StateSpace
+    verify_controller(P, K, nmeas, ncon, gamma, rtol=1e-6, ...) -> dict
+"""
+from __future__ import annotations
+
+import numpy as np
+import control
+
+from ..errors import VerificationError
+from .norms import hinf_norm, hinf_norm_hamiltonian, spectral_abscissa
+
+__all__ = ["closed_loop", "verify_controller", "partition_plant"]
+
+
+def _abcd(sys):
+    sys = control.ss(sys)
+    A = np.atleast_2d(np.asarray(sys.A, float))
+    B = np.asarray(sys.B, float).reshape(sys.nstates, sys.ninputs)
+    C = np.asarray(sys.C, float).reshape(sys.noutputs, sys.nstates)
+    D = np.asarray(sys.D, float).reshape(sys.noutputs, sys.ninputs)
+    A = A.reshape(sys.nstates, sys.nstates)
+    return A, B, C, D
+
+
+def partition_plant(P, nmeas: int, ncon: int):
+    """Split a generalized plant into its blocks.
+
+    Returns
+    -------
+    dict
+        Keys ``A, B1, B2, C1, C2, D11, D12, D21, D22`` (numpy arrays) and the
+        sizes ``n, m1, m2, p1, p2`` (``m2 = ncon``, ``p2 = nmeas``).
+
+    Raises
+    ------
+    ValueError
+        If ``nmeas``/``ncon`` are not between 1 and the number of outputs/inputs.
+    """
+    A, B, C, D = _abcd(P)
+    p, m = D.shape
+    if not (0 < ncon <= m) or not (0 < nmeas <= p):
+        raise ValueError(f"partition_plant: need 0 < ncon <= {m} and 0 < nmeas <= {p}, "
+                         f"got ncon={ncon}, nmeas={nmeas}")
+    m1, p1 = m - ncon, p - nmeas
+    return dict(A=A, B1=B[:, :m1], B2=B[:, m1:], C1=C[:p1], C2=C[p1:],
+                D11=D[:p1, :m1], D12=D[:p1, m1:], D21=D[p1:, :m1], D22=D[p1:, m1:],
+                n=A.shape[0], m1=m1, m2=ncon, p1=p1, p2=nmeas)
+
+
+def closed_loop(P, K, nmeas: int, ncon: int) -> control.StateSpace:
+    """Lower LFT ``F_l(P, K)`` with positive feedback ``u = K y``.
+
+    Parameters
+    ----------
+    P : control.StateSpace
+        Generalized plant, inputs ``[w, u]``, outputs ``[z, y]``.
+    K : control.StateSpace or array_like
+        Controller with ``nmeas`` inputs and ``ncon`` outputs (a static gain
+        matrix of shape ``(ncon, nmeas)`` is accepted).
+    nmeas, ncon : int
+        Number of measurements ``y`` (last outputs of ``P``) and controls
+        ``u`` (last inputs of ``P``).
+
+    Returns
+    -------
+    control.StateSpace
+        Closed loop from ``w`` to ``z``; state ``[x_P; x_K]`` (full, non-minimal
+        realization, so that it certifies internal stability).
+
+    Raises
+    ------
+    ValueError
+        On dimension mismatch or an ill-posed loop (``I - D22 DK`` singular).
+    """
+    pp = partition_plant(P, nmeas, ncon)
+    if isinstance(K, control.StateSpace) or isinstance(K, control.TransferFunction):
+        AK, BK, CK, DK = _abcd(K)
+    else:
+        DK = np.atleast_2d(np.asarray(K, float))
+        AK = np.zeros((0, 0)); BK = np.zeros((0, DK.shape[1])); CK = np.zeros((DK.shape[0], 0))
+    if DK.shape != (ncon, nmeas):
+        raise ValueError(f"closed_loop: controller must have {nmeas} inputs and {ncon} outputs, "
+                         f"got {DK.shape[1]} inputs and {DK.shape[0]} outputs")
+    A, B1, B2, C1, C2 = pp["A"], pp["B1"], pp["B2"], pp["C1"], pp["C2"]
+    D11, D12, D21, D22 = pp["D11"], pp["D12"], pp["D21"], pp["D22"]
+    # Solve u = DK y + CK xK, y = C2 x + D21 w + D22 u  ->  u = E (DK C2 x + CK xK + DK D21 w)
+    Fm = np.eye(ncon) - DK @ D22
+    if np.linalg.cond(Fm) > 1e12:
+        raise ValueError("closed_loop: feedback loop is ill-posed (I - DK D22 is singular)")
+    E = np.linalg.inv(Fm)
+    Ux = E @ DK @ C2          # u = Ux x + Uk xK + Uw w
+    Uk = E @ CK
+    Uw = E @ DK @ D21
+    Yx = C2 + D22 @ Ux        # y = Yx x + Yk xK + Yw w
+    Yk = D22 @ Uk
+    Yw = D21 + D22 @ Uw
+    Acl = np.block([[A + B2 @ Ux, B2 @ Uk], [BK @ Yx, AK + BK @ Yk]])
+    Bcl = np.vstack([B1 + B2 @ Uw, BK @ Yw])
+    Ccl = np.hstack([C1 + D12 @ Ux, D12 @ Uk])
+    Dcl = D11 + D12 @ Uw
+    return control.ss(Acl, Bcl, Ccl, Dcl)
+
+
+def verify_controller(P, K, nmeas: int, ncon: int, gamma: float | None, rtol: float = 1e-6, *,
+                      stability_tol: float = 1e-9, crosscheck: bool = True,
+                      crosscheck_rtol: float = 1e-3, raise_on_failure: bool = True) -> dict:
+    """Check internal stability and the H-infinity norm of ``F_l(P, K)``.
+
+    Parameters
+    ----------
+    P, K, nmeas, ncon
+        As in :func:`closed_loop` (positive feedback ``u = K y``).
+    gamma : float or None
+        Claimed performance level.  ``None`` only checks stability and reports
+        the norm.
+    rtol : float
+        The norm may exceed ``gamma`` by the relative amount ``rtol``
+        (solver and norm-computation round-off).
+    stability_tol : float
+        The closed loop is declared internally stable when its spectral abscissa
+        is below ``-stability_tol`` (absolute, in rad/s).
+    crosscheck : bool
+        Also compute the norm by Hamiltonian bisection.  The verified norm is the
+        larger of the two values; if they differ by more than ``crosscheck_rtol``
+        (relative) a :class:`VerificationError` is raised, since one of them is
+        then unreliable.
+    raise_on_failure : bool
+        If False, never raise; the returned dict then has ``ok=False`` and a
+        ``message``.
+
+    Returns
+    -------
+    dict
+        ``stable`` (bool), ``spectral_abscissa`` (float), ``verified_norm``
+        (float, ``inf`` if unstable), ``norm_method`` (str), ``peak_frequency``
+        (rad/s), plus ``norm_linfnorm``, ``norm_hamiltonian`` (or None),
+        ``gamma``, ``ok`` and ``message``.
+
+    Raises
+    ------
+    VerificationError
+        If the closed loop is not internally stable, its norm exceeds
+        ``gamma * (1 + rtol)``, or the two norm computations disagree.
+    """
+    cl = closed_loop(P, K, nmeas, ncon)
+    alpha = spectral_abscissa(cl.A)
+    out = dict(stable=bool(alpha < -stability_tol), spectral_abscissa=float(alpha),
+               verified_norm=float("inf"), norm_method="none", peak_frequency=float("nan"),
+               norm_linfnorm=None, norm_hamiltonian=None, gamma=gamma, ok=False, message="",
+               closed_loop_order=int(cl.nstates))
+
+    def fail(msg):
+        out["message"] = msg
+        if raise_on_failure:
+            raise VerificationError(msg)
+        return out
+
+    if not out["stable"]:
+        return fail(f"verify_controller: closed loop is not internally stable: spectral abscissa "
+                    f"{alpha:.4g} >= -{stability_tol:g} (closed-loop order {cl.nstates}). "
+                    "The controller must not be used; try a larger gamma, a different solver, "
+                    "or (Riccati backend) a different imaginary-axis shift/scaling.")
+    g_lin, w_peak = hinf_norm(cl)
+    out["norm_linfnorm"] = g_lin
+    out["peak_frequency"] = w_peak
+    out["verified_norm"] = g_lin
+    out["norm_method"] = "linfnorm (SLICOT AB13DD)"
+    if crosscheck:
+        g_ham = hinf_norm_hamiltonian(cl, rtol=1e-7)
+        out["norm_hamiltonian"] = g_ham
+        out["verified_norm"] = max(g_lin, g_ham)
+        out["norm_method"] = "max(linfnorm, Hamiltonian bisection)"
+        if abs(g_lin - g_ham) > crosscheck_rtol * max(g_lin, g_ham, 1e-12):
+            return fail(f"verify_controller: the two H-infinity norm computations disagree "
+                        f"(linfnorm {g_lin:.6g}, Hamiltonian {g_ham:.6g}); closed loop is "
+                        "numerically ill-conditioned, result not trusted")
+    if gamma is not None and out["verified_norm"] > gamma * (1 + rtol):
+        return fail(f"verify_controller: closed-loop H-infinity norm {out['verified_norm']:.6g} "
+                    f"(at {w_peak:.4g} rad/s) exceeds gamma = {gamma:.6g} by more than "
+                    f"rtol = {rtol:g}")
+    out["ok"] = True
+    return out

@@ -1,0 +1,74 @@
+"""Tests of lmicontrol.analysis.verify (closed-loop LFT and controller verification)."""
+import numpy as np
+import pytest
+import control
+
+from lmicontrol.analysis.verify import closed_loop, verify_controller, partition_plant
+from lmicontrol.errors import VerificationError
+
+
+def _plant():
+    # P: x' = x + 2w + u ; z = [x; u] ; y = x + w  (unstable plant, hinfsyn-compatible)
+    A = np.array([[1.0]])
+    B = np.array([[2.0, 1.0]])
+    C = np.array([[1.0], [0.0], [1.0]])
+    D = np.array([[0.0, 0.0], [0.0, 1.0], [1.0, 0.0]])
+    return control.ss(A, B, C, D)
+
+
+def test_closed_loop_matches_python_control_lft_positive_feedback():
+    rng = np.random.default_rng(0)
+    P = control.rss(4, 4, 3)
+    P = control.ss(P.A, P.B, P.C, rng.standard_normal((4, 3)) * 0.3)
+    K = control.rss(2, 2, 1)
+    K = control.ss(K.A, K.B, K.C, rng.standard_normal((2, 1)) * 0.2)
+    cl = closed_loop(P, K, nmeas=1, ncon=2)
+    ref = P.lft(K, nu=2, ny=1)          # python-control: positive feedback u = K y
+    for w in [0.0, 0.3, 2.0, 17.0]:
+        np.testing.assert_allclose(cl(1j * w), ref(1j * w), rtol=1e-9, atol=1e-12)
+    # explicit formula P11 + P12 K (I - P22 K)^-1 P21 at one frequency
+    s = 0.7j
+    Ps = P(s); Ks = K(s)
+    P11, P12, P21, P22 = Ps[:3, :1], Ps[:3, 1:], Ps[3:, :1], Ps[3:, 1:]
+    F = P11 + P12 @ Ks @ np.linalg.solve(np.eye(1) - P22 @ Ks, P21)
+    np.testing.assert_allclose(cl(s), F, rtol=1e-9)
+
+
+def test_static_gain_controller_and_partition():
+    P = _plant()
+    pp = partition_plant(P, 1, 1)
+    assert (pp["n"], pp["m1"], pp["m2"], pp["p1"], pp["p2"]) == (1, 1, 1, 2, 1)
+    cl = closed_loop(P, np.array([[-3.0]]), 1, 1)     # u = -3 y  -> x' = -2x - w
+    np.testing.assert_allclose(cl.A, [[-2.0]])
+    np.testing.assert_allclose(cl.B, [[-1.0]])
+    np.testing.assert_allclose(cl.D, [[0.0], [-3.0]])
+
+
+def test_verify_accepts_riccati_controller_and_reports_norm():
+    P = _plant()
+    K, CL, gam, _ = control.hinfsyn(P, 1, 1)
+    res = verify_controller(P, K, 1, 1, gamma=gam * 1.001)
+    assert res["stable"] and res["ok"]
+    assert res["spectral_abscissa"] < 0
+    ref = control.linfnorm(CL)[0]
+    assert res["verified_norm"] == pytest.approx(ref, rel=1e-5)
+    assert res["verified_norm"] <= gam * 1.001
+    assert np.isfinite(res["peak_frequency"])
+
+
+def test_verify_rejects_unstable_loop():
+    P = _plant()
+    with pytest.raises(VerificationError, match="not internally stable"):
+        verify_controller(P, np.array([[-0.5]]), 1, 1, gamma=100.0)   # x' = 0.5 x
+    res = verify_controller(P, np.array([[-0.5]]), 1, 1, gamma=100.0, raise_on_failure=False)
+    assert not res["stable"] and not res["ok"] and res["verified_norm"] == np.inf
+
+
+def test_verify_rejects_norm_above_gamma():
+    P = _plant()
+    # u = -3 y: x = -w/(s+2), u = -3(s+1)/(s+2) w; |z|^2 = (9 w^2 + 10)/(w^2 + 4),
+    # increasing in w, so the H-infinity norm is its limit 3 (at infinite frequency)
+    res = verify_controller(P, np.array([[-3.0]]), 1, 1, gamma=None)
+    assert res["verified_norm"] == pytest.approx(3.0, rel=1e-4)
+    with pytest.raises(VerificationError, match="exceeds gamma"):
+        verify_controller(P, np.array([[-3.0]]), 1, 1, gamma=2.5)
