@@ -1,0 +1,107 @@
+# Every design number of the thesis used by the pipeline, with its source.
+# Validated against config/schema.yaml (JSON schema) and by lmicontrol.config.check_config.
+# Weights are written as the thesis states them: most are given as inverses
+# ("given: inverse"), in zero-pole-gain form (gain, zeros, poles) or as
+# polynomials (num, den, descending powers of s).
+
+numerics:
+  blas_threads: 1          # pinned in every rule for reproducibility
+  random_seed: 20021       # for every random draw (frozen-parameter checks)
+
+plots:
+  dpi: 150
+  frequency_points: 600
+
+# ----------------------------------------------------------------------------
+# Chapter 5: two-link manipulator
+# ----------------------------------------------------------------------------
+manipulator:
+  parameters:              # Table 5.1
+    m1: 1.0                # kg, mass of arm 1
+    me: 2.0                # kg, mass of arm 2 and load
+    I1: 0.12               # kg m^2
+    Ie: 0.25               # kg m^2
+    l1: 1.0                # m
+    lc1: 0.5               # m
+    lce: 0.6               # m
+    delta_e_deg: 30.0      # deg
+  lpv:                     # section 5.4.3
+    parameter_bounds:      # Table 5.2: |p_i| <= bound
+      p1: [-1.2, 1.2]
+      p2: [-6.0, 6.0]
+      p3: [-6.0, 6.0]
+    prefilter_time_constant: 0.001   # T of (5.4.18)
+    spiral:                # Figure 5.24: p = amplitude * exp(-decay t) * trig(omega t)
+      amplitudes: [1.2, 6.0, 6.0]
+      decay: 10.0
+      omega: 100.0
+      t_final: 0.5
+  determinant_plot:        # Figure B.1
+    points: 721
+
+# ----------------------------------------------------------------------------
+# Chapter 6: RTAC benchmark
+# ----------------------------------------------------------------------------
+rtac:
+  parameters:              # Table 6.1
+    M: 1.3608              # kg, cart mass
+    m: 0.096               # kg, arm mass
+    e: 0.0592              # m, arm eccentricity
+    I: 2.175e-4            # kg m^2, arm inertia
+    k: 186.3               # N/m, spring stiffness
+    epsilon: 0.200         # coupling parameter (derived; checked against M, m, e, I)
+  open_loop_sigma:         # Figure 6.2: d -> [theta z] at theta = pi/4, theta_dot = 0
+    theta_deg: 45.0
+    omega_range: [0.1, 1000.0]   # rad/s
+  gs_parameter_bounds:     # Table 6.2
+    p1: [0.1, 1.0]         # cos(theta)
+    p2: [-20.0, 20.0]      # theta_dot sin(theta)
+
+# ----------------------------------------------------------------------------
+# Chapter 7: missile
+# ----------------------------------------------------------------------------
+missile:
+  parameter_bounds:        # section 7.2
+    Z_alpha: [0.5, 4.0]
+    M_alpha: [0.0, 106.0]
+
+# ----------------------------------------------------------------------------
+# Controller designs (weights and settings per design id)
+# ----------------------------------------------------------------------------
+designs:
+  manip_hinf:              # section 5.4.1
+    q2_deg: 180.0
+    weights:
+      W1: {given: inverse, gain: 1.25, zeros: [-0.007, -0.007], poles: [-0.7826, -0.7826]}
+      W2: {given: inverse, gain: 1.0e-4, zeros: [-1.0e+7], poles: [-10.0]}
+      W3: {given: inverse, gain: 25.0, zeros: [], poles: [-0.5, -0.5]}
+  manip_mu:                # section 5.4.2, (5.4.5)
+    q2_deg: 180.0
+    weights:
+      W1: {given: inverse, gain: 4.0, zeros: [-0.003, -0.003], poles: [-0.6, -0.6]}
+      W2: {given: inverse, gain: 100.0, zeros: [], poles: []}
+      Wu: {given: inverse, gain: 0.01, zeros: [-200.0, -200.0], poles: [-2.0, -2.0]}
+  manip_lpv:               # section 5.4.3 (weights as printed there)
+    weights:
+      W1: {given: inverse, gain: 1.25, zeros: [-0.007, -0.007], poles: [-0.7826, -0.7826]}
+      W2: {given: inverse, gain: 1.0e-4, zeros: [-1.0e+7], poles: [-10.0]}
+  rtac_hinf:               # section 6.3
+    theta_deg: 45.0
+    weights:
+      W2: {given: inverse, gain: 0.2, zeros: [], poles: []}
+      W3: {given: inverse, gain: 10.0, zeros: [-0.1], poles: [-10.0]}
+  rtac_gs:                 # section 6.4
+    weights:
+      W3: {given: inverse, gain: 8.0, zeros: [-0.1], poles: [-10.0]}
+      Wn: {given: inverse, gain: 1000.0, zeros: [], poles: []}
+  missile_gs:              # section 7.3, (7.3.2)-(7.3.3)
+    weights:
+      W1: {given: direct, num: [2.01], den: [1.0, 0.201]}
+      W2: {given: direct, num: [9.678, 0.029, 0.0, 0.0], den: [1.0, 1.206e+4, 1.136e+7, 1.066e+10]}
+    trajectory_1:          # section 7.3.2, smooth spiral
+      Z_alpha: {offset: 2.25, amplitude: 1.70, decay: 4.0, omega: 20.0}
+      M_alpha: {offset: 50.0, amplitude: 49.0, decay: 4.0, omega: 20.0}
+    trajectory_2:          # not defined in the thesis: piecewise-linear path with corners (docs/assumptions.md)
+      times:   [0.0, 0.25, 0.5, 0.75, 1.0, 1.5]
+      Z_alpha: [0.5, 4.0, 4.0, 0.5, 2.25, 2.25]
+      M_alpha: [0.0, 106.0, 0.0, 106.0, 50.0, 50.0]

@@ -1,0 +1,108 @@
+"""Writing results atomically: nothing half-written is ever left in ``results/``.
+
+Every writer writes to a temporary file in the destination folder and renames
+it into place (``os.replace`` is atomic on POSIX), so a crash or an exception
+leaves either the old file or no file.
+"""
+from __future__ import annotations
+
+import contextlib
+import json
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+
+@contextlib.contextmanager
+def atomic_path(path, suffix: str | None = None):
+    """Yield a temporary path next to ``path``; rename it to ``path`` only on success."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=suffix or path.suffix, dir=path.parent)
+    os.close(fd)
+    try:
+        yield Path(tmp)
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(tmp)
+        raise
+
+
+def _to_jsonable(obj):
+    if isinstance(obj, dict):
+        return {str(k): _to_jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_to_jsonable(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return _to_jsonable(obj.tolist())
+    if isinstance(obj, (np.floating,)):
+        return float(obj)
+    if isinstance(obj, (np.integer,)):
+        return int(obj)
+    if isinstance(obj, (np.bool_,)):
+        return bool(obj)
+    if isinstance(obj, float) and not np.isfinite(obj):
+        return None
+    return obj
+
+
+def write_json(path, data) -> None:
+    """Write ``data`` as sorted, indented JSON (deterministic bytes)."""
+    with atomic_path(path) as tmp:
+        tmp.write_text(json.dumps(_to_jsonable(data), indent=2, sort_keys=True) + "\n", encoding="utf-8")
+
+
+def read_json(path):
+    return json.loads(Path(path).read_text(encoding="utf-8"))
+
+
+def write_text(path, text: str) -> None:
+    with atomic_path(path) as tmp:
+        tmp.write_text(text, encoding="utf-8")
+
+
+def write_npz(path, **arrays) -> None:
+    """``numpy.savez`` (uncompressed, deterministic) to ``path`` atomically."""
+    with atomic_path(path, suffix=".npz") as tmp:
+        with open(tmp, "wb") as fh:
+            np.savez(fh, **arrays)
+
+
+def write_mat(path, data: dict) -> None:
+    """MATLAB/Octave ``.mat`` file (scipy.io.savemat) written atomically."""
+    from scipy.io import savemat
+    with atomic_path(path, suffix=".mat") as tmp:
+        savemat(tmp, data)
+        # scipy stamps the 116-byte descriptive header with the current time;
+        # overwrite it with a fixed text so that two runs give identical bytes.
+        raw = bytearray(tmp.read_bytes())
+        header = b"MATLAB 5.0 MAT-file, written by lmicontrol"
+        raw[:116] = header.ljust(116, b" ")
+        tmp.write_bytes(bytes(raw))
+
+
+def write_statespace(path, sys, **metadata) -> None:
+    """Cache a state-space system as ``.npz`` with arrays A, B, C, D and a JSON ``metadata`` string.
+
+    Also stores the names of inputs, outputs and states when the system has them.
+    """
+    meta = dict(metadata)
+    for attr in ("input_labels", "output_labels", "state_labels"):
+        labels = getattr(sys, attr, None)
+        if labels is not None:
+            meta.setdefault(attr, list(labels))
+    write_npz(path, A=np.asarray(sys.A, float), B=np.asarray(sys.B, float),
+              C=np.asarray(sys.C, float), D=np.asarray(sys.D, float),
+              metadata=np.array(json.dumps(_to_jsonable(meta), sort_keys=True)))
+
+
+def read_statespace(path):
+    """Inverse of :func:`write_statespace`: returns ``(control.StateSpace, metadata dict)``."""
+    import control
+    with np.load(path, allow_pickle=False) as data:
+        meta = json.loads(str(data["metadata"])) if "metadata" in data else {}
+        sys = control.ss(data["A"], data["B"], data["C"], data["D"])
+    return sys, meta
