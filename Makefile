@@ -1,0 +1,32 @@
+# Two commands do everything on a fresh machine (see README.md):
+#   make figures   install the pinned environment, then build every figure and result
+#   make test      install the pinned environment, then run the test suite
+PYTHON ?= python3
+VENV   ?= .venv
+BIN    := $(VENV)/bin
+JOBS   ?= 2
+
+.PHONY: install figures test lint clean benchmarks
+
+install: $(VENV)/.installed
+
+$(VENV)/.installed: requirements.lock pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --disable-pip-version-check -r requirements.lock
+	$(BIN)/python -m pip install --quiet --disable-pip-version-check --no-deps --no-build-isolation -e .
+	touch $@
+
+figures: install
+	$(BIN)/snakemake -j$(JOBS)
+
+test: install
+	$(BIN)/python -m pytest -q -ra
+
+lint: install
+	$(BIN)/snakemake --lint
+
+benchmarks: install
+	$(BIN)/python benchmarks/run_all.py
+
+clean:
+	rm -rf results/* figures/*.pdf figures/*.png .snakemake logs

@@ -1,0 +1,21 @@
+import os
+from pathlib import Path
+
+import pytest
+
+# Deterministic, single-threaded BLAS in every test (and in subprocesses).
+for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture(scope="session")
+def repo_root() -> Path:
+    return REPO
+
+
+@pytest.fixture(scope="session")
+def config(repo_root):
+    from lmicontrol.config import load_config
+    return load_config(repo_root / "config" / "config.yaml")

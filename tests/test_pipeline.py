@@ -1,0 +1,161 @@
+"""End-to-end runs of the Snakemake pipeline in scratch copies of the repository.
+
+These are the "CI checks of cached numeric results": the pipeline is run from
+scratch and results/summary.json is compared with the committed reference
+numbers in tests/reference/summary.json (tight tolerance) and with the thesis's
+values (tests/reference/thesis_values.yaml, loose tolerance).
+"""
+import hashlib
+import json
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+REPO = Path(__file__).resolve().parents[1]
+PIPELINE_FILES = ["Snakefile", "workflow", "config", "src"]
+pytestmark = pytest.mark.slow
+
+
+def make_workspace(dest: Path) -> Path:
+    dest.mkdir(parents=True, exist_ok=True)
+    for name in PIPELINE_FILES:
+        src = REPO / name
+        if src.is_dir():
+            shutil.copytree(src, dest / name, ignore=shutil.ignore_patterns("__pycache__", "*.egg-info"))
+        else:
+            shutil.copy2(src, dest / name)
+    return dest
+
+
+def run_snakemake(workspace: Path, *args, check=True):
+    cmd = [sys.executable, "-m", "snakemake", "--cores", "2", "--directory", str(workspace),
+           "--snakefile", str(workspace / "Snakefile"), *args]
+    proc = subprocess.run(cmd, cwd=workspace, capture_output=True, text=True, timeout=1800)
+    if check and proc.returncode != 0:
+        raise AssertionError(f"snakemake {' '.join(args)} failed:\n{proc.stdout[-4000:]}\n{proc.stderr[-4000:]}")
+    return proc
+
+
+def digests(workspace: Path) -> dict:
+    out = {}
+    for folder in ("figures", "results"):
+        for path in sorted((workspace / folder).rglob("*")):
+            if path.is_file():
+                out[str(path.relative_to(workspace))] = hashlib.sha256(path.read_bytes()).hexdigest()
+    return out
+
+
+@pytest.fixture(scope="module")
+def built(tmp_path_factory):
+    workspace = make_workspace(tmp_path_factory.mktemp("run1"))
+    run_snakemake(workspace)
+    return workspace
+
+
+def implemented_figures():
+    figs = yaml.safe_load((REPO / "config" / "figures.yaml").read_text())["figures"]
+    return [tag for tag, f in figs.items() if f["status"] == "implemented"]
+
+
+def test_every_implemented_figure_is_built(built):
+    for tag in implemented_figures():
+        for ext in ("pdf", "png"):
+            path = built / "figures" / f"{tag}.{ext}"
+            assert path.is_file() and path.stat().st_size > 5000, path
+
+
+def compare(actual, reference, path=""):
+    if isinstance(reference, dict):
+        assert set(reference) <= set(actual), f"{path}: missing keys {set(reference) - set(actual)}"
+        for key, value in reference.items():
+            compare(actual[key], value, f"{path}/{key}")
+    elif isinstance(reference, list):
+        assert len(actual) == len(reference), path
+        for i, (a, r) in enumerate(zip(actual, reference)):
+            compare(a, r, f"{path}[{i}]")
+    elif isinstance(reference, bool) or reference is None or isinstance(reference, str):
+        assert actual == reference, f"{path}: {actual!r} != {reference!r}"
+    else:
+        assert actual == pytest.approx(reference, rel=1e-6, abs=1e-9), f"{path}: {actual} != {reference}"
+
+
+def test_summary_matches_committed_reference(built):
+    summary = json.loads((built / "results" / "summary.json").read_text())
+    reference = json.loads((REPO / "tests" / "reference" / "summary.json").read_text())
+    compare(summary, reference)
+
+
+def test_summary_agrees_with_thesis_values(built):
+    summary = json.loads((built / "results" / "summary.json").read_text())
+    thesis = yaml.safe_load((REPO / "tests" / "reference" / "thesis_values.yaml").read_text())
+    assert summary["figB_1"]["det_min"] == pytest.approx(thesis["figB_1"]["det_min"]["value"], abs=1e-3)
+    assert summary["figB_1"]["always_positive"] is True
+    # Figure 6.2: the peak sits near sqrt(k/(M+m)) = 11.3 rad/s; the thesis reads "approximately 12"
+    assert summary["fig6_2"]["resonance_rad_s"] == pytest.approx(summary["fig6_2"]["uncoupled_frequency_rad_s"],
+                                                                 rel=0.02)
+    assert summary["fig6_2"]["resonance_rad_s"] == pytest.approx(thesis["fig6_2"]["resonance_rad_s"]["value"],
+                                                                 rel=0.08)
+
+
+def test_tables_and_provenance(built):
+    table = (built / "results" / "tables" / "table6_1.md").read_text()
+    assert "| Spring stiffness | k | 186.3 | N/m |" in table
+    env = json.loads((built / "results" / "environment.json").read_text())
+    assert env["packages"]["numpy"] and env["python"].startswith("3.")
+
+
+def test_two_clean_runs_are_byte_identical(built, tmp_path):
+    second = make_workspace(tmp_path / "run2")
+    run_snakemake(second)
+    first_digests, second_digests = digests(built), digests(second)
+    assert first_digests.keys() == second_digests.keys()
+    differing = [k for k in first_digests if first_digests[k] != second_digests[k]]
+    assert differing == []
+    assert "results/summary.json" in first_digests and "figures/fig6_2.pdf" in first_digests
+
+
+def test_single_figure_target_builds_only_what_it_needs(tmp_path):
+    workspace = make_workspace(tmp_path / "one")
+    run_snakemake(workspace, "fig6_2")
+    assert (workspace / "figures" / "fig6_2.pdf").is_file()
+    assert (workspace / "figures" / "fig6_2.png").is_file()
+    assert not (workspace / "figures" / "figB_1.pdf").exists()
+    assert not (workspace / "results" / "summary.json").exists()
+    # the file target works the same way
+    run_snakemake(workspace, "figures/figB_1.pdf")
+    assert (workspace / "figures" / "figB_1.pdf").is_file()
+
+
+def test_unknown_figure_name_is_a_clear_error(tmp_path):
+    workspace = make_workspace(tmp_path / "bad_target")
+    proc = run_snakemake(workspace, "fig9_99", check=False)
+    assert proc.returncode != 0
+    assert "fig9_99" in proc.stdout + proc.stderr
+
+
+def test_bad_config_fails_before_writing_anything(tmp_path):
+    workspace = make_workspace(tmp_path / "bad_config")
+    cfg = workspace / "config" / "config.yaml"
+    cfg.write_text(cfg.read_text().replace("me: 2.0 ", "me: -2.0 "))
+    proc = run_snakemake(workspace, check=False)
+    assert proc.returncode != 0
+    output = proc.stdout + proc.stderr
+    assert "exclusiveMinimum" in output and "['manipulator']['parameters']['me']" in output
+    assert not (workspace / "results").exists() or not any((workspace / "results").rglob("*"))
+    cfg.write_text(cfg.read_text().replace("me: -2.0 ", "me: 2.0 ").replace("p1: [0.1, 1.0]", "p1: [1.0, 0.1]"))
+    proc = run_snakemake(workspace, check=False)
+    assert proc.returncode != 0
+    assert "rtac/gs_parameter_bounds/p1" in proc.stdout + proc.stderr
+    assert not (workspace / "results").exists() or not any((workspace / "results").rglob("*"))
+
+
+def test_lint_is_clean():
+    proc = subprocess.run([sys.executable, "-m", "snakemake", "--lint"], cwd=REPO, capture_output=True,
+                          text=True, timeout=300)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert "Lints for" not in proc.stdout + proc.stderr
