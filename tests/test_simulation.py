@@ -347,7 +347,7 @@ def test_rtac_plant_input_map_and_recorded_scheduling_parameters():
     # disturbance force F: 2.5 periods of a sine, continuous (a jump at t > 0 would make the
     # trapezoidal rule first order on the step containing it)
     d = lambda t: 0.2 * np.sin(3.0 * t) if t < 5 * np.pi / 3 else 0.0   # noqa: E731
-    box = (np.cos(0.6), 0.25)                                  # p1 = cos theta >= box[0], |p2| <= 0.25
+    box = (np.cos(0.8), 5.0)                                   # p1 = cos theta >= box[0], |p2| <= box[1]
     kw = dict(output=lambda t, x: x[:2], plant_input=lambda t, u: np.array([d(t), u[0]]),
               record=lambda t, x, y: rtac.scheduling_parameters(x),
               admissible=lambda t, x, y: (np.cos(x[0]) >= box[0]) and abs(x[2] * np.sin(x[0])) <= box[1],
@@ -360,11 +360,15 @@ def test_rtac_plant_input_map_and_recorded_scheduling_parameters():
     assert trap.plant_input.shape == (2, 1001) and trap.u.shape == (1, 1001)
     np.testing.assert_allclose(trap.plant_input[0], [d(t) for t in trap.t], atol=1e-15)
     np.testing.assert_array_equal(trap.plant_input[1], trap.u[0])
-    assert np.max(np.abs(trap.x - ivp.x)) < 1e-4
+    # O(dt^2) error measured: 5.0e-5 rad (theta), 7.0e-4 rad/s (theta_dot, peak ~10 rad/s)
+    assert np.max(np.abs(trap.x[:2] - ivp.x[:2])) < 1e-4
+    assert np.max(np.abs(trap.x[2:] - ivp.x[2:])) < 2e-3
     assert np.max(np.abs(trap.x[1, -200:])) < 0.3 * np.max(np.abs(trap.x[1]))   # regulated
     np.testing.assert_allclose(trap.recorded[0], np.cos(trap.x[0]), atol=1e-14)
     assert trap.recorded.shape == (2, 1001)
-    assert trap.admissible.all() and trap.violation_times.size == 0
+    expected = (trap.recorded[0] >= box[0]) & (np.abs(trap.recorded[1]) <= box[1])
+    np.testing.assert_array_equal(trap.admissible, expected)
+    assert 0 < trap.violation_times.size < 1001           # theta swings beyond 0.8 rad briefly
 
 
 def test_admissibility_violations_are_reported_and_optionally_raised():

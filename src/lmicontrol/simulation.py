@@ -647,10 +647,14 @@ def simulate_closed_loop(plant: Callable, controller, x0, t_final: float, *,
     It is A-stable and second-order accurate; with the fixed-point iteration
     the step is limited by convergence of the iteration, not by stability.
 
-    Controller-matrix discontinuities in time (e.g. a reference step at
-    ``t > 0``) reduce both integrators to first order locally; place the
-    discontinuity on a grid point for the trapezoidal rule and limit
-    ``max_step`` for the adaptive one.
+    A jump of a reference, disturbance or exogenous parameter at ``t > 0``
+    makes the trapezoidal step containing it first-order accurate (the
+    global error becomes O(dt) instead of O(dt^2)), also when the jump falls
+    on a grid point, since ``x_dot_{k+1}`` is evaluated with the post-jump
+    value; steps at ``t = 0`` are harmless.  Split the simulation at the jump
+    (restart from the final state) when second order matters.  For the
+    adaptive solver limit ``max_step`` so that a short pulse is not stepped
+    over.
 
     Examples
     --------
