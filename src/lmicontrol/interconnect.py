@@ -216,7 +216,8 @@ def feedback_loops(plant: control.StateSpace, controller: control.StateSpace):
     """
     loop = plant * controller
     p = plant.noutputs
-    S = control.feedback(control.ss(np.eye(p)), loop, sign=-1)
-    T = control.feedback(loop, control.ss(np.eye(p)), sign=-1)
+    identity = control.ss(np.zeros((0, 0)), np.zeros((0, p)), np.zeros((p, 0)), np.eye(p))
+    S = control.feedback(identity, loop, sign=-1)
+    T = control.feedback(loop, identity, sign=-1)
     KS = controller * S
     return {"S": S, "T": T, "KS": KS, "L": loop}
