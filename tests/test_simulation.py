@@ -421,9 +421,13 @@ def test_bad_options_raise_config_error():
         _simulate_linear("trapezoidal", xk0=[0.0, 0.0])
 
 
-def test_unstable_loop_raises_simulation_error():
-    # positive feedback on an integrator chain: the state escapes to infinity
-    with pytest.raises(SimulationError):
-        simulate_closed_loop(lambda t, x, u: np.array([x[1], x[0] ** 3 + u[0]]),
-                             np.array([[0.0]]), x0=[1.0, 1.0], t_final=10.0, dt=1e-2,
-                             output=lambda t, x: x[:1])
+@pytest.mark.parametrize("options", [dict(), dict(iteration="newton"), dict(method="scipy")])
+def test_unstable_loop_raises_simulation_error(options):
+    # x'' = x^3 (no control): finite escape time about 1.3 s from x = x' = 1
+    with np.errstate(over="ignore", invalid="ignore"):
+        with pytest.raises(SimulationError) as info:
+            simulate_closed_loop(lambda t, x, u: np.array([x[1], x[0] ** 3 + u[0]]),
+                                 np.array([[0.0]]), x0=[1.0, 1.0], t_final=10.0, dt=1e-2,
+                                 output=lambda t, x: x[:1], **options)
+    failure_time = float(str(info.value).split("t = ")[1].split(" s")[0])
+    assert 1.0 < failure_time < 1.4

@@ -428,7 +428,8 @@ def _trapezoidal(F, z0, t_grid, *, tol, max_iter, iteration, initial_guess, jaco
                     ratio = delta / previous_delta     # ~ T L / 2, the contraction factor
                 previous_delta = delta
             if not (delta <= tol):
-                _raise_no_convergence(t_grid[k], T, tol, max_iter, delta, ratio)
+                _raise_no_convergence(t_grid[k], T, tol, max_iter, delta, ratio,
+                                      float(np.max(np.abs(z))))
         else:
             # modified Newton on G(z) = z - x_k - T/2 (x_dot_k + F(t_{k+1}, z)) = 0
             for attempt in range(2):
@@ -438,7 +439,13 @@ def _trapezoidal(F, z0, t_grid, *, tol, max_iter, iteration, initial_guess, jaco
                     n_jev += 1
                     if jacobian is None:
                         n_fev += n_z
-                    lu = scipy.linalg.lu_factor(eye - half_T * np.asarray(J, dtype=float))
+                    J = np.asarray(J, dtype=float)
+                    if not np.all(np.isfinite(J)):
+                        raise SimulationError(
+                            f"trapezoidal rule: the Jacobian of the closed loop is not finite at "
+                            f"t = {t_grid[k]:.6g} s (dt = {T:.3g} s, max |z| = "
+                            f"{np.max(np.abs(z_new)):.3g}); the state is escaping to infinity")
+                    lu = scipy.linalg.lu_factor(eye - half_T * J, check_finite=False)
                     n_lu += 1
                     fresh = True
                 else:
@@ -447,7 +454,7 @@ def _trapezoidal(F, z0, t_grid, *, tol, max_iter, iteration, initial_guess, jaco
                 delta = np.inf
                 for i in range(1, max_iter + 1):
                     residual = z_try - base - half_T * f_try
-                    dz = scipy.linalg.lu_solve(lu, -residual)
+                    dz = scipy.linalg.lu_solve(lu, -residual, check_finite=False)
                     z_try = z_try + dz
                     f_try = F(t1, z_try)
                     n_fev += 1
@@ -482,15 +489,16 @@ def _trapezoidal(F, z0, t_grid, *, tol, max_iter, iteration, initial_guess, jaco
     return Z, Z_dot, stats
 
 
-def _raise_no_convergence(t, T, tol, max_iter, delta, ratio):
+def _raise_no_convergence(t, T, tol, max_iter, delta, ratio, state_size):
     """Raise the :class:`SimulationError` of a non-converging fixed-point iteration."""
     if np.isfinite(ratio) and ratio > 0:
-        # the corrections shrink like (T L / 2)^i: ratio ~ T L / 2, hence L ~ 2 ratio / T
+        # the corrections shrink like (T L / 2)^i: ratio ~ T L / 2, hence L ~ 2 ratio / T;
+        # the suggested dt = 1 / L gives a contraction ratio of about 1/2
         lipschitz = 2.0 * ratio / T
-        hint = (f"The observed contraction ratio of the corrections is {ratio:.3g} (needs < 1), "
-                f"i.e. an effective Lipschitz constant L ~ {lipschitz:.3g} 1/s; fixed-point "
-                f"iteration converges only if dt*L/2 < 1, so use dt below about "
-                f"{1.0 / lipschitz:.3g} s")
+        hint = (f"The last corrections shrank by a factor {ratio:.3g} per iteration (must be well "
+                f"below 1), i.e. an effective Lipschitz constant L ~ {lipschitz:.3g} 1/s at "
+                f"max |[x, xk]| = {state_size:.3g}; fixed-point iteration converges only if "
+                f"dt*L/2 < 1, so use dt below about {1.0 / lipschitz:.3g} s")
     else:
         hint = ("Fixed-point iteration converges only if dt*L/2 < 1 (L: Lipschitz constant of "
                 "the closed-loop vector field, about the magnitude of its fastest eigenvalue); "
