@@ -452,7 +452,8 @@ def _trapezoidal(F, z0, t_grid, *, tol, max_iter, iteration, initial_guess, jaco
                     fresh = False
                 z_try, f_try = z_new, f_new
                 delta = np.inf
-                for i in range(1, max_iter + 1):
+                # a stale Jacobian gets a few iterations before it is refreshed
+                for i in range(1, (max_iter if fresh else min(max_iter, 5)) + 1):
                     residual = z_try - base - half_T * f_try
                     dz = scipy.linalg.lu_solve(lu, -residual, check_finite=False)
                     z_try = z_try + dz
@@ -666,13 +667,20 @@ def simulate_closed_loop(plant: Callable, controller, x0, t_final: float, *,
 
     Examples
     --------
-    >>> arm = TwoLinkManipulator()                                    # doctest: +SKIP
-    >>> s = control.tf("s")                                           # doctest: +SKIP
-    >>> K = control.ss(50 + 20 * s / (0.02 * s + 1)) * np.eye(2)      # doctest: +SKIP
-    >>> res = simulate_closed_loop(lambda t, x, u: arm.vector_field(x, u), K,
-    ...                            x0=np.zeros(4), t_final=5.0,
+    Manipulator of chapter 5 with a PD controller per joint on the error
+    ``r - q``:
+
+    >>> import numpy as np, control
+    >>> from lmicontrol.models import TwoLinkManipulator
+    >>> arm = TwoLinkManipulator()
+    >>> s = control.tf("s")
+    >>> k = control.ss(50 + 20 * s / (0.02 * s + 1))
+    >>> res = simulate_closed_loop(lambda t, x, u: arm.vector_field(x, u),
+    ...                            control.append(k, k), x0=np.zeros(4), t_final=5.0,
     ...                            output=lambda t, x: x[:2],
     ...                            controller_input=tracking_error(np.deg2rad([30, 60])))
+    >>> bool(np.allclose(res.y[:, -1], np.deg2rad([30, 60]), atol=1e-3))
+    True
     """
     # -- options -------------------------------------------------------------
     if method not in ("trapezoidal", "scipy"):
