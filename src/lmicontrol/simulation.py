@@ -629,8 +629,10 @@ def simulate_closed_loop(plant: Callable, controller, x0, t_final: float, *,
         at the output times and the outcome is stored in
         ``result.admissible`` / ``result.violation_times``.
     raise_on_violation : bool
-        Raise :class:`SimulationError` at the first output time where
-        ``admissible`` is false, instead of only reporting it.
+        Raise :class:`SimulationError` naming the first output time where
+        ``admissible`` is false, instead of only reporting it.  The check is
+        made after the integration, so an integration failure (e.g. the state
+        escaping after leaving the admissible set) is raised first.
 
     Returns
     -------
