@@ -75,6 +75,20 @@ designs:
       W1: {given: inverse, gain: 1.25, zeros: [-0.007, -0.007], poles: [-0.7826, -0.7826]}
       W2: {given: inverse, gain: 1.0e-4, zeros: [-1.0e+7], poles: [-10.0]}
       W3: {given: inverse, gain: 25.0, zeros: [], poles: [-0.5, -0.5]}
+    synthesis: {}          # options of lmicontrol.synthesis.hinf_lmi.hinfsyn_lmi (defaults documented there)
+    analysis:
+      q2_deg: [0.0, 45.0, 90.0, 135.0, 180.0]   # Figures 5.8-5.10: q2 values not given in the thesis
+      step_amplitude: [0.01, 0.01]              # rad, Figure 5.7
+      step_horizon: 15.0                        # s
+      step_points: 3001
+      omega_range: [1.0e-4, 1.0e+5]             # rad/s, Figures 5.4-5.6
+    nonlinear:                                  # Figure 5.11
+      initial_deg: [0.0, 0.0]
+      target_deg: [30.0, 60.0]
+      t_final: 15.0
+      dt: 1.0e-3
+      method: trapezoidal
+      iteration: newton
   manip_mu:                # section 5.4.2, (5.4.5)
     q2_deg: 180.0
     weights:
@@ -90,6 +104,15 @@ designs:
     weights:
       W2: {given: inverse, gain: 0.2, zeros: [], poles: []}
       W3: {given: inverse, gain: 10.0, zeros: [-0.1], poles: [-10.0]}
+    synthesis: {}
+    analysis:
+      omega_range: [1.0e-2, 1.0e+3]             # rad/s, Figure 6.5
+      impulse_horizon: 5.0                      # s, Figure 6.6
+      impulse_points: 2001
+    gamma_sweep:                                # Figure 6.7: one synthesis per theta
+      theta_min_deg: -84.0
+      theta_max_deg: 84.0
+      points: 43
   rtac_gs:                 # section 6.4
     weights:
       W3: {given: inverse, gain: 8.0, zeros: [-0.1], poles: [-10.0]}

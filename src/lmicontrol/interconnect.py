@@ -221,3 +221,20 @@ def feedback_loops(plant: control.StateSpace, controller: control.StateSpace):
     T = control.feedback(loop, identity, sign=-1)
     KS = controller * S
     return {"S": S, "T": T, "KS": KS, "L": loop}
+
+
+def disturbance_closed_loop(plant: control.StateSpace, controller: control.StateSpace, n_disturbance: int):
+    """Closed loop ``d -> [y; u]`` of ``plant`` (inputs ``[d, u]``, outputs ``y``) with ``u = K y``.
+
+    Positive feedback, as for every controller of this library; used for the
+    RTAC's "sensitivity" ``S = (I - G K)^-1 H`` (section 6.3) and its impulse response.
+    """
+    from .analysis.verify import closed_loop
+    A, B, C, D = _abcd(plant)
+    p, m = C.shape[0], B.shape[1] - n_disturbance
+    C_ext = np.vstack([C, np.zeros((m, A.shape[0])), C])
+    D_u = np.zeros((m, B.shape[1]))
+    D_u[:, n_disturbance:] = np.eye(m)
+    D_ext = np.vstack([D, D_u, D])
+    extended = control.ss(A, B, C_ext, D_ext)
+    return closed_loop(extended, controller, nmeas=p, ncon=m)

@@ -27,3 +27,102 @@ rule table5_2:
         "../envs/lmicontrol.yaml"
     script:
         "../scripts/tables.py"
+
+
+# ---------------------------------------------------------------------------
+# 5.4.1 Mixed-sensitivity H-infinity design (design id manip_hinf)
+# ---------------------------------------------------------------------------
+SUMMARY_SOURCES["manip_hinf"] = "results/manip_hinf/synthesis.json"
+SUMMARY_SOURCES["manip_hinf_linear"] = "results/manip_hinf/linear_metrics.json"
+SUMMARY_SOURCES["manip_hinf_nonlinear"] = "results/manip_hinf/nonlinear_metrics.json"
+
+
+rule manip_hinf_plant:
+    output:
+        plant="results/manip_hinf/plant.npz",
+        linear="results/manip_hinf/linear_plant.npz",
+    log:
+        "logs/manip_hinf/plant.log",
+    conda:
+        "../envs/lmicontrol.yaml"
+    script:
+        "../scripts/manip_hinf_plant.py"
+
+
+rule manip_hinf_linear_analysis:
+    input:
+        controller="results/manip_hinf/controller.npz",
+    output:
+        traces="results/manip_hinf/linear_steps.npz",
+        metrics="results/manip_hinf/linear_metrics.json",
+    log:
+        "logs/manip_hinf/linear_analysis.log",
+    conda:
+        "../envs/lmicontrol.yaml"
+    script:
+        "../scripts/manip_linear_analysis.py"
+
+
+rule manip_hinf_nonlinear:
+    input:
+        controller="results/manip_hinf/controller.npz",
+    output:
+        traces="results/manip_hinf/nonlinear_sim.npz",
+        metrics="results/manip_hinf/nonlinear_metrics.json",
+    params:
+        settings=lambda wildcards: config["designs"]["manip_hinf"]["nonlinear"],
+    log:
+        "logs/manip_hinf/nonlinear.log",
+    conda:
+        "../envs/lmicontrol.yaml"
+    script:
+        "../scripts/manip_nonlinear_sim.py"
+
+
+rule plot_manip_hinf_frequency:
+    input:
+        linear="results/manip_hinf/linear_plant.npz",
+        controller="results/manip_hinf/controller.npz",
+    output:
+        "figures/{fig}.pdf",
+        "figures/{fig}.png",
+    wildcard_constraints:
+        fig="fig5_4|fig5_5|fig5_6|fig5_9|fig5_10",
+    log:
+        "logs/{fig}.log",
+    conda:
+        "../envs/lmicontrol.yaml"
+    script:
+        "../scripts/manip_hinf_frequency_figures.py"
+
+
+rule plot_manip_hinf_steps:
+    input:
+        traces="results/manip_hinf/linear_steps.npz",
+    output:
+        "figures/{fig}.pdf",
+        "figures/{fig}.png",
+    wildcard_constraints:
+        fig="fig5_7|fig5_8",
+    log:
+        "logs/{fig}.log",
+    conda:
+        "../envs/lmicontrol.yaml"
+    script:
+        "../scripts/manip_step_figures.py"
+
+
+rule plot_fig5_11:
+    input:
+        traces="results/manip_hinf/nonlinear_sim.npz",
+    output:
+        pdf="figures/fig5_11.pdf",
+        png="figures/fig5_11.png",
+    params:
+        title="Nonlinear simulation with the H-infinity controller",
+    log:
+        "logs/fig5_11.log",
+    conda:
+        "../envs/lmicontrol.yaml"
+    script:
+        "../scripts/manip_nonlinear_figure.py"

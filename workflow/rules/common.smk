@@ -25,3 +25,26 @@ rule summary:
         "../envs/lmicontrol.yaml"
     script:
         "../scripts/summary.py"
+
+
+# H-infinity synthesis by LMIs (section 3.5.3) for any design whose augmented
+# plant is cached as results/{design}/plant.npz.  The controller is verified
+# independently (stability and closed-loop norm by a second method) before it
+# is written.
+rule hinf_synthesis:
+    input:
+        plant="results/{design}/plant.npz",
+    output:
+        controller="results/{design}/controller.npz",
+        mat="results/{design}/controller.mat",
+        metrics="results/{design}/synthesis.json",
+    wildcard_constraints:
+        design="manip_hinf|rtac_hinf",
+    params:
+        options=lambda wildcards: config["designs"][wildcards.design].get("synthesis", {}),
+    log:
+        "logs/{design}/hinf_synthesis.log",
+    conda:
+        "../envs/lmicontrol.yaml"
+    script:
+        "../scripts/hinf_synthesis.py"
