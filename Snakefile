@@ -12,7 +12,10 @@ min_version("9.0")
 
 sys.path.insert(0, str(Path(workflow.basedir) / "src"))
 from lmicontrol.config import check_config  # noqa: E402
+from functools import partial  # noqa: E402
+
 from lmicontrol.pipeline import load_figure_registry, figure_outputs  # noqa: E402
+from lmicontrol.pipeline import config_sections as _config_sections, sweep_values  # noqa: E402
 
 configfile: "config/config.yaml"
 
@@ -31,6 +34,9 @@ _job_environment.update(PYTHONHASHSEED="0", SOURCE_DATE_EPOCH="0",
                                                                  os.environ.get("PYTHONPATH")])))
 os.environ.update(_job_environment)
 
+
+# config_sections("a/b", ...): the config a rule depends on, as params (rerun trigger)
+config_sections = partial(_config_sections, config)
 FIGURES = load_figure_registry("config/figures.yaml")
 IMPLEMENTED_FIGURES = [tag for tag, fig in FIGURES.items() if fig["status"] == "implemented"]
 # Per-step metrics gathered into results/summary.json; each chapter's rules add to it.

@@ -121,10 +121,18 @@ designs:
     weights:
       W1: {given: direct, num: [2.01], den: [1.0, 0.201]}
       W2: {given: direct, num: [9.678, 0.029, 0.0, 0.0], den: [1.0, 1.206e+4, 1.136e+7, 1.066e+10]}
+    synthesis: {}          # options of lmicontrol.synthesis.lft_gain_scheduling (defaults documented there)
+    simulation:            # Figure 7.3: unit step of the a_zv reference along both trajectories
+      reference_step: 1.0
+      t_final: 2.0
+      dt: 1.0e-4
+      method: trapezoidal
+      iteration: newton
+      settling_band: 0.02  # 2 % of the step
     trajectory_1:          # section 7.3.2, smooth spiral
       Z_alpha: {offset: 2.25, amplitude: 1.70, decay: 4.0, omega: 20.0}
       M_alpha: {offset: 50.0, amplitude: 49.0, decay: 4.0, omega: 20.0}
     trajectory_2:          # not defined in the thesis: piecewise-linear path with corners (docs/assumptions.md)
-      times:   [0.0, 0.25, 0.5, 0.75, 1.0, 1.5]
-      Z_alpha: [0.5, 4.0, 4.0, 0.5, 2.25, 2.25]
-      M_alpha: [0.0, 106.0, 0.0, 106.0, 50.0, 50.0]
+      times:   [0.0, 0.15, 0.30, 0.45, 0.60, 0.75]   # s
+      Z_alpha: [0.6, 3.9, 3.9, 0.6, 0.6, 2.25]
+      M_alpha: [5.0, 100.0, 5.0, 5.0, 100.0, 50.0]

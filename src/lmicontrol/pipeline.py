@@ -33,3 +33,25 @@ def figure_tag(number: str) -> str:
 
 def figure_outputs(tag: str, formats=("pdf", "png")) -> list[str]:
     return [str(Path("figures") / f"{tag}.{fmt}") for fmt in formats]
+
+
+def config_sections(config: dict, *paths: str) -> dict:
+    """The config sections (``"a/b/c"`` paths) a rule depends on.
+
+    Passed as the rule's ``params`` so that Snakemake re-runs the rule when one
+    of them changes (its ``params`` rerun trigger); scripts read them back from
+    ``snakemake.config``.
+    """
+    out = {}
+    for path in paths:
+        node = config
+        for key in path.split("/"):
+            node = node[key]
+        out[path] = node
+    return out
+
+
+def sweep_values(minimum: float, maximum: float, points: int) -> list[str]:
+    """Evenly spaced sweep values formatted for file names (``+045.000``), a scatter-gather key."""
+    import numpy as np
+    return [f"{a:+08.3f}" for a in np.linspace(minimum, maximum, points)]

@@ -8,6 +8,8 @@ rule plot_figB_1:
         pdf="figures/figB_1.pdf",
         png="figures/figB_1.png",
         metrics="results/manipulator/determinant_metrics.json",
+    params:
+        config=config_sections("manipulator", "plots"),
     log:
         "logs/figB_1.log",
     conda:

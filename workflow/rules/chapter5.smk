@@ -7,6 +7,7 @@ rule table5_1:
     output:
         "results/tables/table5_1.md",
     params:
+        config=config_sections("manipulator/parameters"),
         table="5.1",
     log:
         "logs/table5_1.log",
@@ -20,6 +21,7 @@ rule table5_2:
     output:
         "results/tables/table5_2.md",
     params:
+        config=config_sections("manipulator/lpv/parameter_bounds"),
         table="5.2",
     log:
         "logs/table5_2.log",
@@ -32,15 +34,17 @@ rule table5_2:
 # ---------------------------------------------------------------------------
 # 5.4.1 Mixed-sensitivity H-infinity design (design id manip_hinf)
 # ---------------------------------------------------------------------------
-SUMMARY_SOURCES["manip_hinf"] = "results/manip_hinf/synthesis.json"
-SUMMARY_SOURCES["manip_hinf_linear"] = "results/manip_hinf/linear_metrics.json"
-SUMMARY_SOURCES["manip_hinf_nonlinear"] = "results/manip_hinf/nonlinear_metrics.json"
+SUMMARY_SOURCES.update({"manip_hinf": "results/manip_hinf/synthesis.json"} if "fig5_4" in IMPLEMENTED_FIGURES else {})
+SUMMARY_SOURCES.update({"manip_hinf_linear": "results/manip_hinf/linear_metrics.json"} if "fig5_4" in IMPLEMENTED_FIGURES else {})
+SUMMARY_SOURCES.update({"manip_hinf_nonlinear": "results/manip_hinf/nonlinear_metrics.json"} if "fig5_4" in IMPLEMENTED_FIGURES else {})
 
 
 rule manip_hinf_plant:
     output:
         plant="results/manip_hinf/plant.npz",
         linear="results/manip_hinf/linear_plant.npz",
+    params:
+        config=config_sections("manipulator/parameters", "designs/manip_hinf"),
     log:
         "logs/manip_hinf/plant.log",
     conda:
@@ -55,6 +59,8 @@ rule manip_hinf_linear_analysis:
     output:
         traces="results/manip_hinf/linear_steps.npz",
         metrics="results/manip_hinf/linear_metrics.json",
+    params:
+        config=config_sections("manipulator/parameters", "designs/manip_hinf"),
     log:
         "logs/manip_hinf/linear_analysis.log",
     conda:
@@ -70,6 +76,7 @@ rule manip_hinf_nonlinear:
         traces="results/manip_hinf/nonlinear_sim.npz",
         metrics="results/manip_hinf/nonlinear_metrics.json",
     params:
+        config=config_sections("manipulator/parameters"),
         settings=lambda wildcards: config["designs"]["manip_hinf"]["nonlinear"],
     log:
         "logs/manip_hinf/nonlinear.log",
@@ -88,6 +95,8 @@ rule plot_manip_hinf_frequency:
         "figures/{fig}.png",
     wildcard_constraints:
         fig="fig5_4|fig5_5|fig5_6|fig5_9|fig5_10",
+    params:
+        config=config_sections("manipulator/parameters", "designs/manip_hinf", "plots"),
     log:
         "logs/{fig}.log",
     conda:
@@ -104,6 +113,8 @@ rule plot_manip_hinf_steps:
         "figures/{fig}.png",
     wildcard_constraints:
         fig="fig5_7|fig5_8",
+    params:
+        config=config_sections("plots"),
     log:
         "logs/{fig}.log",
     conda:
@@ -119,6 +130,7 @@ rule plot_fig5_11:
         pdf="figures/fig5_11.pdf",
         png="figures/fig5_11.png",
     params:
+        config=config_sections("plots"),
         title="Nonlinear simulation with the H-infinity controller",
     log:
         "logs/fig5_11.log",

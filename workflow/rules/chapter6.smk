@@ -8,6 +8,7 @@ rule table6_1:
     output:
         "results/tables/table6_1.md",
     params:
+        config=config_sections("rtac/parameters"),
         table="6.1",
     log:
         "logs/table6_1.log",
@@ -21,6 +22,7 @@ rule table6_2:
     output:
         "results/tables/table6_2.md",
     params:
+        config=config_sections("rtac/gs_parameter_bounds"),
         table="6.2",
     log:
         "logs/table6_2.log",
@@ -33,6 +35,8 @@ rule table6_2:
 rule rtac_linearize_open_loop:
     output:
         plant="results/rtac/open_loop_plant.npz",
+    params:
+        config=config_sections("rtac/parameters", "rtac/open_loop_sigma"),
     log:
         "logs/rtac_linearize_open_loop.log",
     conda:
@@ -48,6 +52,8 @@ rule plot_fig6_2:
         pdf="figures/fig6_2.pdf",
         png="figures/fig6_2.png",
         metrics="results/rtac/open_loop_metrics.json",
+    params:
+        config=config_sections("rtac", "plots"),
     log:
         "logs/fig6_2.log",
     conda:
@@ -59,18 +65,13 @@ rule plot_fig6_2:
 # ---------------------------------------------------------------------------
 # 6.3 H-infinity design at a fixed angle (design id rtac_hinf)
 # ---------------------------------------------------------------------------
-SUMMARY_SOURCES["rtac_hinf"] = "results/rtac_hinf/synthesis.json"
-SUMMARY_SOURCES["rtac_hinf_impulse"] = "results/rtac_hinf/impulse_metrics.json"
-SUMMARY_SOURCES["rtac_hinf_gamma_sweep"] = "results/rtac_hinf/gamma_sweep.json"
+SUMMARY_SOURCES.update({"rtac_hinf": "results/rtac_hinf/synthesis.json"} if "fig6_5" in IMPLEMENTED_FIGURES else {})
+SUMMARY_SOURCES.update({"rtac_hinf_impulse": "results/rtac_hinf/impulse_metrics.json"} if "fig6_5" in IMPLEMENTED_FIGURES else {})
+SUMMARY_SOURCES.update({"rtac_hinf_gamma_sweep": "results/rtac_hinf/gamma_sweep.json"} if "fig6_5" in IMPLEMENTED_FIGURES else {})
 
 
-def rtac_sweep_angles():
-    """Angles (deg) of the gamma(theta) sweep, formatted for file names."""
-    import numpy as np
-
-    sweep = config["designs"]["rtac_hinf"]["gamma_sweep"]
-    angles = np.linspace(sweep["theta_min_deg"], sweep["theta_max_deg"], sweep["points"])
-    return [f"{a:+08.3f}" for a in angles]
+RTAC_SWEEP = config["designs"]["rtac_hinf"]["gamma_sweep"]
+RTAC_SWEEP_ANGLES = sweep_values(RTAC_SWEEP["theta_min_deg"], RTAC_SWEEP["theta_max_deg"], RTAC_SWEEP["points"])
 
 
 rule rtac_hinf_plant:
@@ -78,6 +79,7 @@ rule rtac_hinf_plant:
         plant="results/rtac_hinf/plant.npz",
         linear="results/rtac_hinf/linear_plant.npz",
     params:
+        config=config_sections("rtac/parameters", "designs/rtac_hinf"),
         theta_deg=config["designs"]["rtac_hinf"]["theta_deg"],
     log:
         "logs/rtac_hinf/plant.log",
@@ -94,6 +96,8 @@ rule rtac_hinf_impulse:
     output:
         traces="results/rtac_hinf/impulse.npz",
         metrics="results/rtac_hinf/impulse_metrics.json",
+    params:
+        config=config_sections("designs/rtac_hinf/analysis"),
     log:
         "logs/rtac_hinf/impulse.log",
     conda:
@@ -108,6 +112,8 @@ rule rtac_hinf_gamma_point:
         "results/rtac_hinf/gamma_sweep/theta_{theta}.json",
     wildcard_constraints:
         theta=r"[+-]\d{3}\.\d{3}",
+    params:
+        config=config_sections("rtac/parameters", "designs/rtac_hinf"),
     log:
         "logs/rtac_hinf/gamma_sweep/theta_{theta}.log",
     conda:
@@ -119,7 +125,7 @@ rule rtac_hinf_gamma_point:
 # ... gather.
 rule rtac_hinf_gamma_sweep:
     input:
-        expand("results/rtac_hinf/gamma_sweep/theta_{theta}.json", theta=rtac_sweep_angles()),
+        expand("results/rtac_hinf/gamma_sweep/theta_{theta}.json", theta=RTAC_SWEEP_ANGLES),
     output:
         "results/rtac_hinf/gamma_sweep.json",
     log:
@@ -137,6 +143,8 @@ rule plot_fig6_5:
     output:
         pdf="figures/fig6_5.pdf",
         png="figures/fig6_5.png",
+    params:
+        config=config_sections("designs/rtac_hinf", "plots"),
     log:
         "logs/fig6_5.log",
     conda:
@@ -151,6 +159,8 @@ rule plot_fig6_6:
     output:
         pdf="figures/fig6_6.pdf",
         png="figures/fig6_6.png",
+    params:
+        config=config_sections("plots"),
     log:
         "logs/fig6_6.log",
     conda:
@@ -166,6 +176,8 @@ rule plot_fig6_7:
     output:
         pdf="figures/fig6_7.pdf",
         png="figures/fig6_7.png",
+    params:
+        config=config_sections("designs/rtac_hinf", "plots"),
     log:
         "logs/fig6_7.log",
     conda:

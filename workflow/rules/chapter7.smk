@@ -1,2 +1,79 @@
-# Chapter 7: missile autopilot (LFT gain scheduling).  Rules are added with the
-# LFT synthesis (design id missile_gs).
+# Chapter 7: missile autopilot, LFT gain scheduling (design id missile_gs).
+
+SUMMARY_SOURCES.update({"missile_gs": "results/missile_gs/synthesis.json"} if "fig7_3" in IMPLEMENTED_FIGURES else {})
+SUMMARY_SOURCES.update({"missile_gs_simulation": "results/missile_gs/simulation_metrics.json"} if "fig7_3" in IMPLEMENTED_FIGURES else {})
+
+
+rule missile_gs_plant:
+    output:
+        plant="results/missile_gs/plant.npz",
+    params:
+        config=config_sections("missile", "designs/missile_gs/weights"),
+    log:
+        "logs/missile_gs/plant.log",
+    conda:
+        "../envs/lmicontrol.yaml"
+    script:
+        "../scripts/missile_gs_plant.py"
+
+
+rule missile_trajectories:
+    output:
+        "results/missile_gs/trajectories.npz",
+    params:
+        config=config_sections("missile", "designs/missile_gs"),
+    log:
+        "logs/missile_gs/trajectories.log",
+    conda:
+        "../envs/lmicontrol.yaml"
+    script:
+        "../scripts/missile_trajectories.py"
+
+
+rule missile_gs_simulation:
+    input:
+        controller="results/missile_gs/controller.npz",
+        trajectories="results/missile_gs/trajectories.npz",
+    output:
+        traces="results/missile_gs/simulation.npz",
+        metrics="results/missile_gs/simulation_metrics.json",
+    params:
+        config=config_sections("missile", "designs/missile_gs"),
+    log:
+        "logs/missile_gs/simulation.log",
+    conda:
+        "../envs/lmicontrol.yaml"
+    script:
+        "../scripts/missile_simulation.py"
+
+
+rule plot_fig7_2:
+    input:
+        trajectories="results/missile_gs/trajectories.npz",
+    output:
+        pdf="figures/fig7_2.pdf",
+        png="figures/fig7_2.png",
+    params:
+        config=config_sections("plots"),
+    log:
+        "logs/fig7_2.log",
+    conda:
+        "../envs/lmicontrol.yaml"
+    script:
+        "../scripts/fig7_2.py"
+
+
+rule plot_fig7_3:
+    input:
+        traces="results/missile_gs/simulation.npz",
+    output:
+        pdf="figures/fig7_3.pdf",
+        png="figures/fig7_3.png",
+    params:
+        config=config_sections("plots"),
+    log:
+        "logs/fig7_3.log",
+    conda:
+        "../envs/lmicontrol.yaml"
+    script:
+        "../scripts/fig7_3.py"

@@ -48,3 +48,26 @@ rule hinf_synthesis:
         "../envs/lmicontrol.yaml"
     script:
         "../scripts/hinf_synthesis.py"
+
+
+# LFT gain-scheduled synthesis (section 4.3) for any design whose LFT plant is
+# cached as results/{design}/plant.npz.  Verified at the corners and at random
+# frozen parameter values before it is written.
+rule lft_synthesis:
+    input:
+        plant="results/{design}/plant.npz",
+    output:
+        controller="results/{design}/controller.npz",
+        mat="results/{design}/controller.mat",
+        metrics="results/{design}/synthesis.json",
+    wildcard_constraints:
+        design="missile_gs|rtac_gs",
+    params:
+        options=lambda wildcards: config["designs"][wildcards.design].get("synthesis", {}),
+        seed=config["numerics"]["random_seed"],
+    log:
+        "logs/{design}/lft_synthesis.log",
+    conda:
+        "../envs/lmicontrol.yaml"
+    script:
+        "../scripts/lft_synthesis.py"

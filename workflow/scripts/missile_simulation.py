@@ -1,0 +1,51 @@
+"""Step responses of a_zv with the LFT gain-scheduled autopilot along trajectories 1 and 2 (Figure 7.3).
+
+The plant is the parameter-dependent model of section 7.2 with Z_alpha(t),
+M_alpha(t) varying along each trajectory; the controller is scheduled as
+u = F_l(K, Theta(t)) [e; q] with the same, measured, parameters.
+"""
+import numpy as np
+
+from lmicontrol.pipeline import setup_script
+from lmicontrol.io import read_statespace, write_npz, write_json
+from lmicontrol.lft import ParameterBox, theta_matrix, scheduled_controller_matrices
+from lmicontrol.models import MissileModel
+from lmicontrol.simulation import ScheduledController, simulate_closed_loop
+from lmicontrol.trajectories import missile_trajectories
+from lmicontrol.analysis.responses import settling_time
+
+config = setup_script(snakemake)
+design = config["designs"]["missile_gs"]
+settings = design["simulation"]
+controller, meta = read_statespace(snakemake.input.controller)
+box = ParameterBox(tuple(meta["parameter_names"]), tuple(meta["parameter_lower"]), tuple(meta["parameter_upper"]))
+r = int(sum(meta["block_sizes"]))
+missile = MissileModel(config["missile"]["parameter_bounds"]["Z_alpha"], config["missile"]["parameter_bounds"]["M_alpha"])
+step = settings["reference_step"]
+
+arrays, metrics = {}, {}
+for name, trajectory in missile_trajectories(design).items():
+    scheduled = ScheduledController(
+        lambda p: scheduled_controller_matrices(controller, theta_matrix(box.normalize(p), meta["block_sizes"]), r),
+        scheduling=lambda t, x, y, trajectory=trajectory: np.array(trajectory(t), float))
+    result = simulate_closed_loop(
+        lambda t, x, v, trajectory=trajectory: missile.vector_field(x, v, trajectory(t)), scheduled,
+        x0=np.zeros(2), t_final=settings["t_final"],
+        output=lambda t, x: missile.C @ x,                                   # [a_zv, q]
+        controller_input=lambda t, y: np.array([step - y[0], y[1]]),        # [e, q]
+        method=settings["method"], dt=settings["dt"], iteration=settings.get("iteration", "fixed-point"),
+        record=lambda t, x, y, trajectory=trajectory: np.array(trajectory(t), float),
+        admissible=lambda t, x, y, trajectory=trajectory: box.contains(np.array(trajectory(t), float), tol=1e-9))
+    a_zv = result.y[0]
+    arrays.update({f"{name}_t": result.t, f"{name}_a_zv": a_zv, f"{name}_q": result.y[1],
+                   f"{name}_delta_m": result.u[0], f"{name}_parameters": result.recorded})
+    metrics[name] = {
+        "settling_time_s": settling_time(result.t, a_zv, step, band=settings["settling_band"]),
+        "overshoot_percent": float(100 * max(0.0, (a_zv.max() - step) / step)),
+        "final_value": float(a_zv[-1]),
+        "peak_fin_deflection": float(np.max(np.abs(result.u))),
+        "parameters_inside_box": bool(np.all(result.admissible)),
+        "integrator": result.stats.method,
+    }
+write_npz(snakemake.output.traces, reference_step=step, **arrays)
+write_json(snakemake.output.metrics, metrics)
