@@ -34,9 +34,13 @@ rule table5_2:
 # ---------------------------------------------------------------------------
 # 5.4.1 Mixed-sensitivity H-infinity design (design id manip_hinf)
 # ---------------------------------------------------------------------------
-SUMMARY_SOURCES.update({"manip_hinf": "results/manip_hinf/synthesis.json"} if "fig5_4" in IMPLEMENTED_FIGURES else {})
-SUMMARY_SOURCES.update({"manip_hinf_linear": "results/manip_hinf/linear_metrics.json"} if "fig5_4" in IMPLEMENTED_FIGURES else {})
-SUMMARY_SOURCES.update({"manip_hinf_nonlinear": "results/manip_hinf/nonlinear_metrics.json"} if "fig5_4" in IMPLEMENTED_FIGURES else {})
+# Headline numbers of this design go to results/summary.json once its figures are implemented.
+if "fig5_4" in IMPLEMENTED_FIGURES:
+    SUMMARY_SOURCES.update(
+        manip_hinf="results/manip_hinf/synthesis.json",
+        manip_hinf_linear="results/manip_hinf/linear_metrics.json",
+        manip_hinf_nonlinear="results/manip_hinf/nonlinear_metrics.json",
+    )
 
 
 rule manip_hinf_plant:

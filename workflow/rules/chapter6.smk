@@ -65,9 +65,13 @@ rule plot_fig6_2:
 # ---------------------------------------------------------------------------
 # 6.3 H-infinity design at a fixed angle (design id rtac_hinf)
 # ---------------------------------------------------------------------------
-SUMMARY_SOURCES.update({"rtac_hinf": "results/rtac_hinf/synthesis.json"} if "fig6_5" in IMPLEMENTED_FIGURES else {})
-SUMMARY_SOURCES.update({"rtac_hinf_impulse": "results/rtac_hinf/impulse_metrics.json"} if "fig6_5" in IMPLEMENTED_FIGURES else {})
-SUMMARY_SOURCES.update({"rtac_hinf_gamma_sweep": "results/rtac_hinf/gamma_sweep.json"} if "fig6_5" in IMPLEMENTED_FIGURES else {})
+# Headline numbers of this design go to results/summary.json once its figures are implemented.
+if "fig6_5" in IMPLEMENTED_FIGURES:
+    SUMMARY_SOURCES.update(
+        rtac_hinf="results/rtac_hinf/synthesis.json",
+        rtac_hinf_impulse="results/rtac_hinf/impulse_metrics.json",
+        rtac_hinf_gamma_sweep="results/rtac_hinf/gamma_sweep.json",
+    )
 
 
 RTAC_SWEEP = config["designs"]["rtac_hinf"]["gamma_sweep"]

@@ -1,7 +1,11 @@
 # Chapter 7: missile autopilot, LFT gain scheduling (design id missile_gs).
 
-SUMMARY_SOURCES.update({"missile_gs": "results/missile_gs/synthesis.json"} if "fig7_3" in IMPLEMENTED_FIGURES else {})
-SUMMARY_SOURCES.update({"missile_gs_simulation": "results/missile_gs/simulation_metrics.json"} if "fig7_3" in IMPLEMENTED_FIGURES else {})
+# Headline numbers of this design go to results/summary.json once its figures are implemented.
+if "fig7_3" in IMPLEMENTED_FIGURES:
+    SUMMARY_SOURCES.update(
+        missile_gs="results/missile_gs/synthesis.json",
+        missile_gs_simulation="results/missile_gs/simulation_metrics.json",
+    )
 
 
 rule missile_gs_plant:
