@@ -117,6 +117,14 @@ designs:
     weights:
       W3: {given: inverse, gain: 8.0, zeros: [-0.1], poles: [-10.0]}
       Wn: {given: inverse, gain: 1000.0, zeros: [], poles: []}
+    synthesis: {}
+    frozen_theta_deg: 45.0     # Figure 6.10: frozen operating point (theta_dot = 0); not stated in the thesis
+    omega_range: [1.0e-2, 1.0e+3]
+    simulations:               # Figures 6.11-6.15 (nonlinear RTAC, LFT controller scheduled by p(x))
+      sin_2pi:   {disturbance: sine, amplitude: 1.0, omega: 6.283185307179586, t_final: 10.0}
+      sin_12:    {disturbance: sine, amplitude: 1.0, omega: 12.0, t_final: 10.0}
+      impulse:   {disturbance: impulse, amplitude: 1.0, t_final: 6.0}   # N s, applied at t = 0
+    integration: {method: trapezoidal, iteration: newton, dt: 1.0e-3}
   missile_gs:              # section 7.3, (7.3.2)-(7.3.3)
     weights:
       W1: {given: direct, num: [2.01], den: [1.0, 0.201]}

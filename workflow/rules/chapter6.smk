@@ -188,3 +188,116 @@ rule plot_fig6_7:
         "../envs/lmicontrol.yaml"
     script:
         "../scripts/fig6_7.py"
+
+
+# ---------------------------------------------------------------------------
+# 6.4 LFT gain-scheduled design (design id rtac_gs)
+# ---------------------------------------------------------------------------
+if "fig6_11" in IMPLEMENTED_FIGURES:
+    SUMMARY_SOURCES.update(
+        rtac_gs="results/rtac_gs/synthesis.json",
+        rtac_gs_simulations="results/rtac_gs/simulation_metrics.json",
+    )
+RTAC_GS_RUNS = list(config["designs"]["rtac_gs"]["simulations"])
+
+
+rule rtac_gs_plant:
+    output:
+        plant="results/rtac_gs/plant.npz",
+    params:
+        config=config_sections("rtac/parameters", "rtac/gs_parameter_bounds", "designs/rtac_gs/weights"),
+    log:
+        "logs/rtac_gs/plant.log",
+    conda:
+        "../envs/lmicontrol.yaml"
+    script:
+        "../scripts/rtac_gs_plant.py"
+
+
+rule rtac_gs_simulation:
+    input:
+        controller="results/rtac_gs/controller.npz",
+    output:
+        traces="results/rtac_gs/simulation_{run}.npz",
+        metrics="results/rtac_gs/simulation_{run}.json",
+    wildcard_constraints:
+        run="|".join(RTAC_GS_RUNS),
+    params:
+        config=config_sections("rtac/parameters", "designs/rtac_gs"),
+    log:
+        "logs/rtac_gs/simulation_{run}.log",
+    conda:
+        "../envs/lmicontrol.yaml"
+    script:
+        "../scripts/rtac_gs_simulation.py"
+
+
+rule rtac_gs_simulation_metrics:
+    input:
+        expand("results/rtac_gs/simulation_{run}.json", run=RTAC_GS_RUNS),
+    output:
+        "results/rtac_gs/simulation_metrics.json",
+    params:
+        runs=RTAC_GS_RUNS,
+    log:
+        "logs/rtac_gs/simulation_metrics.log",
+    conda:
+        "../envs/lmicontrol.yaml"
+    script:
+        "../scripts/gather_runs.py"
+
+
+rule plot_fig6_10:
+    input:
+        plant="results/rtac_gs/plant.npz",
+        controller="results/rtac_gs/controller.npz",
+    output:
+        pdf="figures/fig6_10.pdf",
+        png="figures/fig6_10.png",
+    params:
+        config=config_sections("rtac/parameters", "designs/rtac_gs", "plots"),
+    log:
+        "logs/fig6_10.log",
+    conda:
+        "../envs/lmicontrol.yaml"
+    script:
+        "../scripts/fig6_10.py"
+
+
+rule plot_rtac_gs_response:
+    input:
+        traces=lambda wildcards: {"fig6_11": "results/rtac_gs/simulation_sin_2pi.npz",
+                                  "fig6_12": "results/rtac_gs/simulation_sin_12.npz",
+                                  "fig6_14": "results/rtac_gs/simulation_impulse.npz"}[wildcards.fig],
+    output:
+        "figures/{fig}.pdf",
+        "figures/{fig}.png",
+    wildcard_constraints:
+        fig="fig6_11|fig6_12|fig6_14",
+    params:
+        config=config_sections("plots"),
+    log:
+        "logs/{fig}.log",
+    conda:
+        "../envs/lmicontrol.yaml"
+    script:
+        "../scripts/rtac_gs_response_figure.py"
+
+
+rule plot_rtac_gs_parameter:
+    input:
+        traces=lambda wildcards: {"fig6_13": "results/rtac_gs/simulation_sin_12.npz",
+                                  "fig6_15": "results/rtac_gs/simulation_impulse.npz"}[wildcards.fig],
+    output:
+        "figures/{fig}.pdf",
+        "figures/{fig}.png",
+    wildcard_constraints:
+        fig="fig6_13|fig6_15",
+    params:
+        config=config_sections("plots", "rtac/gs_parameter_bounds"),
+    log:
+        "logs/{fig}.log",
+    conda:
+        "../envs/lmicontrol.yaml"
+    script:
+        "../scripts/rtac_gs_parameter_figure.py"
