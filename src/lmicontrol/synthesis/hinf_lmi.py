@@ -1,0 +1,633 @@
+"""H-infinity synthesis by linear matrix inequalities (Gahinet & Apkarian 1994), thesis section 3.5.3.
+
+Algorithm
+---------
+1. **Checks.**  ``(A, B2)`` stabilizable and ``(C2, A)`` detectable (PBH test on
+   the eigenvalues with real part >= ``-imag_tol``), else
+   :class:`~lmicontrol.errors.NotStabilizableError`.  A nonzero ``D22`` is
+   removed by the usual loop transformation and restored at the end.
+2. **Scaling** (none of it changes the closed-loop H-infinity norm):
+
+   * states: diagonal similarity ``x = T x~`` from SLICOT TB01ID balancing of
+     ``[[A, B], [C, 0]]`` (``state_scaling="balance"``);
+   * controls and measurements: ``u = Su u~``, ``y = Sy y~`` with ``Su``,
+     ``Sy`` diagonal, chosen so that the columns of ``[B2; D12]`` and the rows of
+     ``[C2, D21]`` have unit norm (the controller absorbs them);
+   * the symmetric unknowns ``R``, ``S`` are bounded, ``R <= rs_bound I`` and
+     ``S <= rs_bound I`` in the scaled coordinates.  With plant poles or
+     ``P12``/``P21`` zeros on the imaginary axis the LMI infimum is reached only
+     as ``R`` or ``S`` grow without bound, so the bound is what keeps the
+     problem -- and the reconstructed controller -- numerically sound; it costs a
+     small gap above the infimum (measured, reported in ``info``).
+
+3. **Step 1, gamma minimization.**  ``min gamma`` subject to the LMIs
+   (3.5.1)-(3.5.3), which are jointly linear in ``(R, S, gamma)``; the strict
+   inequalities are imposed with the margin ``lmi_margin``.  The solver
+   tolerance makes ``gamma_lmi`` accurate far beyond ``gamma_rtol``.  If a
+   fixed ``gamma`` is given, step 1 is a feasibility problem instead.
+4. **Step 2, centering.**  At ``gamma_1 = gamma_lmi (1 + gamma_rtol)`` the LMIs
+   are solved again with the coupling tightened to ``[[R, eta I], [eta I, S]] >= 0``
+   (so that ``I - R S`` stays away from singular) while minimizing
+   ``trace(R) + trace(S)`` -- a well-conditioned interior point.
+5. **Reconstruction.**  ``M N^T = I - R S`` from the SVD (singular values below
+   ``order_tol * sigma_max`` are dropped -> reduced order ``k < n``),
+   ``X_cl`` from the linear equation
+   ``[[S, I], [N^T, 0]] = X_cl [[I, R], [0, M^T]]``, then the controller
+   ``Theta = [[A_K, B_K], [C_K, D_K]]`` from the bounded-real LMI (3.5.4)-(3.5.8)
+   ``Psi + Q^T Theta^T P + P^T Theta Q < 0`` solved directly as an LMI in
+   ``Theta`` (at ``gamma_1``, minimizing ``||Theta||_F`` to avoid needlessly
+   large controller gains).
+6. **Verification.**  The controller, mapped back to the original coordinates,
+   is verified on the *original* plant by
+   :func:`lmicontrol.analysis.verify.verify_controller`.  A failed verification
+   raises; a silently wrong controller is never returned.
+
+Convention: python-control ``hinfsyn`` -- the last ``ncon`` inputs of ``P`` are
+``u``, the last ``nmeas`` outputs are ``y`` and the controller is
+``u = K y`` (positive feedback).
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.linalg as sla
+import control
+import cvxpy as cp
+
+from ..errors import InfeasibleError, NotStabilizableError, SolverError, VerificationError
+from ..analysis.verify import closed_loop, partition_plant, verify_controller
+
+__all__ = ["hinfsyn_lmi", "HinfSynthesisResult", "check_stabilizable_detectable"]
+
+
+@dataclass
+class HinfSynthesisResult:
+    """Result of :func:`hinfsyn_lmi`.
+
+    Attributes
+    ----------
+    controller : control.StateSpace
+        Controller ``K`` (``nmeas`` inputs, ``ncon`` outputs), ``u = K y``.
+    gamma : float
+        Performance level certified for this controller by the bounded-real LMI
+        and checked by :func:`~lmicontrol.analysis.verify.verify_controller`
+        (``verified_norm <= gamma (1 + verify_rtol)``).
+    gamma_lmi : float
+        Optimum of step 1 (the LMIs (3.5.1)-(3.5.3) with the ``rs_bound`` bound),
+        or the fixed ``gamma`` requested.
+    order : int
+        Controller order ``k``.
+    verified_norm : float
+        Closed-loop H-infinity norm computed independently on the original plant.
+    closed_loop : control.StateSpace
+        ``F_l(P, K)`` on the original plant, state ``[x_P; x_K]``.
+    info : dict
+        Solver names, statuses, times, the scalings and bounds used, the
+        conditioning of ``X_cl`` and the verification dict.
+    """
+
+    controller: control.StateSpace
+    gamma: float
+    gamma_lmi: float
+    order: int
+    verified_norm: float
+    closed_loop: control.StateSpace
+    info: dict = field(default_factory=dict)
+
+
+# --------------------------------------------------------------------------- helpers
+def _sym(X):
+    return 0.5 * (X + X.T)
+
+
+def _pbh_defects(A, B, tol_stab, rank_tol):
+    """Modes with Re >= -tol_stab max(1, |lam|) of A that B cannot reach.
+
+    The non-stable modes are first isolated by an ordered complex Schur form
+    ``A = Z [[T_s, *], [0, T_u]] Z^*`` (stable block first), so the PBH test is
+    done on the small quotient pair ``(T_u, (Z^* B)_u)``, whose scale is that of
+    the critical modes only (a fast weight pole elsewhere does not hide them).
+    """
+    n = A.shape[0]
+    if n == 0:
+        return []
+    T, Z, ns = sla.schur(A.astype(complex), output="complex",
+                         sort=lambda lam: lam.real < -tol_stab * max(1.0, abs(lam)))
+    if ns == n:
+        return []
+    Tu = T[ns:, ns:]
+    Bu = (Z.conj().T @ B)[ns:]
+    nu = Tu.shape[0]
+    scale = max(1.0, np.linalg.norm(Tu, 2), np.linalg.norm(Bu, 2))
+    bad = []
+    for lam in np.diag(Tu):
+        sv = np.linalg.svd(np.hstack([Tu - lam * np.eye(nu), Bu]), compute_uv=False)
+        if sv[nu - 1] < rank_tol * scale:
+            bad.append(complex(lam))
+    return bad
+
+
+def check_stabilizable_detectable(A, B2, C2, *, tol_stab=1e-9, rank_tol=1e-7):
+    """Raise :class:`NotStabilizableError` unless ``(A, B2)`` is stabilizable and ``(C2, A)`` detectable.
+
+    PBH test: for each eigenvalue ``lam`` with ``Re lam >= -tol_stab max(1, |lam|)``,
+    ``[A - lam I, B2]`` must have full row rank and ``[A - lam I; C2]`` full
+    column rank (smallest singular value above ``rank_tol * max(1, ||A||_1, ||B||_1)``).
+    """
+    bad_b = _pbh_defects(A, B2, tol_stab, rank_tol)
+    if bad_b:
+        raise NotStabilizableError(
+            f"(A, B2) is not stabilizable: mode(s) {np.round(bad_b, 6).tolist()} cannot be moved by the "
+            "control input u; no controller can stabilize this plant. Check the plant/weight "
+            "interconnection (e.g. an unstable or integrating weight on an uncontrollable signal).")
+    bad_c = _pbh_defects(A.T, C2.T, tol_stab, rank_tol)
+    if bad_c:
+        raise NotStabilizableError(
+            f"(C2, A) is not detectable: mode(s) {np.round(bad_c, 6).tolist()} are not seen by the "
+            "measurement y; no output-feedback controller can stabilize this plant. Check the "
+            "interconnection (e.g. an unstable or integrating weight whose state is not measured).")
+
+
+def _balance_states(A, B, C):
+    """Diagonal T (as a vector) such that T^-1 A T, T^-1 B, C T are balanced (SLICOT TB01ID)."""
+    n = A.shape[0]
+    try:
+        from slycot import tb01id
+        _, _, _, _, scale = tb01id(n, B.shape[1], C.shape[0], 0.0, A.copy(), B.copy(), C.copy(), job="A")
+        t = np.asarray(scale, float)
+    except Exception:  # pragma: no cover - slycot missing: balance A only
+        _, t = sla.matrix_balance(A, permute=False, separate=True)[1]
+        t = np.asarray(t, float)
+    return t
+
+
+def _null(M, tol=1e-10):
+    """Orthonormal basis of the null space of M (relative rank tolerance)."""
+    if M.size == 0:
+        return np.eye(M.shape[1])
+    return sla.null_space(M, rcond=tol)
+
+
+_SOLVER_OPTS = {
+    "CLARABEL": dict(tol_gap_abs=1e-9, tol_gap_rel=1e-9, tol_feas=1e-9, max_iter=150),
+    "SCS": dict(eps=1e-7, max_iters=20000),
+}
+
+
+def _solve(prob, solver, fallback, what, gamma_txt):
+    """Solve a cvxpy problem; return (status, solver_used, time). Raise SolverError if unusable."""
+    solvers = [solver] + ([s for s in ("CLARABEL", "SCS") if s != solver] if fallback else [])
+    last = None
+    for s in solvers:
+        t0 = time.perf_counter()
+        try:
+            prob.solve(solver=s, **_SOLVER_OPTS.get(s, {}))
+        except cp.error.SolverError as exc:
+            last = f"{s}: {exc}"
+            continue
+        dt = time.perf_counter() - t0
+        if prob.status in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE, cp.INFEASIBLE, cp.INFEASIBLE_INACCURATE):
+            return prob.status, s, dt
+        last = f"{s}: status {prob.status}"
+    raise SolverError(f"{what} ({gamma_txt}): no solver returned a usable point ({last}). "
+                      "Try solver='SCS' or 'CLARABEL', a larger rs_bound, or a larger gamma.")
+
+
+
+class _RSLmis:
+    """The LMIs (3.5.1)-(3.5.3) at a parametrized gamma, with ``trace(R) + trace(S) <= rs_bound``.
+
+    ``feasible(gamma)`` solves the pure feasibility problem (zero objective: the
+    interior-point solver returns a central point) and *certifies* the returned
+    point by evaluating the LMIs in numpy: a point is accepted only if (3.5.1),
+    (3.5.2) are negative definite and (3.5.3) positive definite.  Solver
+    statuses alone are not trusted -- on badly scaled plants the solvers report
+    "optimal" for points that violate the constraints.
+    """
+
+    def __init__(self, A, B1, C1, D11, NR, NS, rs_bound, margin):
+        self.A, self.B1, self.C1, self.D11, self.NR, self.NS = A, B1, C1, D11, NR, NS
+        n, m1, p1 = A.shape[0], B1.shape[1], C1.shape[0]
+        self.n, self.m1, self.p1 = n, m1, p1
+        self.margin = margin
+        self.R = cp.Variable((n, n), symmetric=True, name="R")
+        self.S = cp.Variable((n, n), symmetric=True, name="S")
+        self.g = cp.Parameter(nonneg=True, name="gamma", value=1.0)
+        LR, LS = self.lmi_r(self.R, self.g, cp), self.lmi_s(self.S, self.g, cp)
+        In = np.eye(n)
+        cons = [_sym(LR) << -margin * np.eye(LR.shape[0]), _sym(LS) << -margin * np.eye(LS.shape[0]),
+                cp.bmat([[self.R, In], [In, self.S]]) >> margin * np.eye(2 * n)]
+        if rs_bound is not None and np.isfinite(rs_bound):
+            cons.append(cp.trace(self.R) + cp.trace(self.S) <= rs_bound)
+        self.prob = cp.Problem(cp.Minimize(0), cons)
+
+    def lmi_r(self, R, g, lib):
+        A, B1, C1, D11, NR = self.A, self.B1, self.C1, self.D11, self.NR
+        p1, m1 = self.p1, self.m1
+        BD = np.vstack([B1, D11])
+        if NR.shape[1] == 0:
+            return -g * np.eye(m1) if lib is np else -g * np.eye(m1)
+        top = lib.bmat([[A @ R + R @ A.T, R @ C1.T], [C1 @ R, -g * np.eye(p1)]])
+        return lib.bmat([[NR.T @ top @ NR, NR.T @ BD], [BD.T @ NR, -g * np.eye(m1)]])
+
+    def lmi_s(self, S, g, lib):
+        A, B1, C1, D11, NS = self.A, self.B1, self.C1, self.D11, self.NS
+        p1, m1 = self.p1, self.m1
+        CD = np.vstack([C1.T, D11.T])
+        if NS.shape[1] == 0:
+            return -g * np.eye(p1)
+        top = lib.bmat([[A.T @ S + S @ A, S @ B1], [B1.T @ S, -g * np.eye(m1)]])
+        return lib.bmat([[NS.T @ top @ NS, NS.T @ CD], [CD.T @ NS, -g * np.eye(p1)]])
+
+    def check(self, R, S, g):
+        """Largest eigenvalues of (3.5.1), (3.5.2) and minus the smallest of (3.5.3)."""
+        R, S = _sym(R), _sym(S)
+        n = self.n
+        eR = float(np.linalg.eigvalsh(_sym(self.lmi_r(R, g, np))).max())
+        eS = float(np.linalg.eigvalsh(_sym(self.lmi_s(S, g, np))).max())
+        eC = float(-np.linalg.eigvalsh(np.block([[R, np.eye(n)], [np.eye(n), S]])).min())
+        return eR, eS, eC
+
+    def feasible(self, gamma, solver, fallback=False):
+        self.g.value = float(gamma)
+        t0 = time.perf_counter()
+        status, used = "solver failed", None
+        for s in [solver] + ([x for x in ("CLARABEL", "SCS") if x != solver] if fallback else []):
+            try:
+                self.prob.solve(solver=s, **_SOLVER_OPTS.get(s, {}))
+                status, used = self.prob.status, s
+            except cp.error.SolverError:
+                status, used = "solver failed", s
+                continue
+            if status in (cp.INFEASIBLE, cp.INFEASIBLE_INACCURATE):
+                break
+            if self.R.value is not None:
+                chk = self.check(self.R.value, self.S.value, gamma)
+                if max(chk) < 0:
+                    return True, self.R.value, self.S.value, dict(
+                        step=f"feasibility gamma={gamma:.6g}", solver=s, status=status,
+                        time=time.perf_counter() - t0, check=chk)
+                status = f"{status} (point fails certificate)"
+        return False, None, None, dict(step=f"feasibility gamma={gamma:.6g}", solver=used, status=status,
+                                       time=time.perf_counter() - t0, check=None)
+
+    def center(self, gamma, etas, solver, fallback, info, margin=None):
+        """Well-conditioned point at ``gamma``: ``min trace(R) + trace(S)`` with the coupling
+        tightened to ``[[R, eta I], [eta I, S]] >= 0`` (first feasible, certified ``eta``
+        of ``etas``), so that ``R S - I >= eta^2 - 1`` and ``X_cl`` stays well conditioned."""
+        if not hasattr(self, "prob_c"):
+            n = self.n
+            self.eta = cp.Parameter(nonneg=True, name="eta", value=1.0)
+            self.cmargin = cp.Parameter(nonneg=True, name="center_margin", value=self.margin)
+            LR, LS = self.lmi_r(self.R, self.g, cp), self.lmi_s(self.S, self.g, cp)
+            In = np.eye(n)
+            cons = [_sym(LR) << -self.cmargin * np.eye(LR.shape[0]),
+                    _sym(LS) << -self.cmargin * np.eye(LS.shape[0]),
+                    cp.bmat([[self.R, self.eta * In], [self.eta * In, self.S]]) >> self.margin * np.eye(2 * n)]
+            self.prob_c = cp.Problem(cp.Minimize(cp.trace(self.R) + cp.trace(self.S)), cons)
+        self.g.value = float(gamma)
+        self.cmargin.value = max(self.margin, margin or 0.0)
+        for eta in etas:
+            self.eta.value = float(eta)
+            t0 = time.perf_counter()
+            try:
+                self.prob_c.solve(solver=solver, **_SOLVER_OPTS.get(solver, {}))
+                status = self.prob_c.status
+            except cp.error.SolverError:
+                status = "solver failed"
+            rec = dict(step=f"centering gamma={gamma:.6g} eta={eta:g}", solver=solver, status=status,
+                       time=time.perf_counter() - t0, check=None)
+            info["solver_steps"].append(rec)
+            if status in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE) and self.R.value is not None:
+                chk = self.check(self.R.value, self.S.value, gamma)
+                rec["check"] = chk
+                if max(chk) < 0:
+                    return eta, self.R.value, self.S.value
+        return None, None, None
+
+    def bisect(self, rtol, solver, fallback, info, gamma_hi=None, max_doublings=40):
+        """Smallest certified-feasible gamma within relative tolerance ``rtol``.
+
+        Upper bound: ``gamma_hi`` (default 1) doubled until feasible.  A
+        gamma at which the solver fails or returns an uncertified point counts as
+        infeasible, so the result is always backed by a certified (R, S).
+        """
+        hi = float(gamma_hi or 1.0)
+        best = None
+        for _ in range(max_doublings):
+            ok, R, S, rec = self.feasible(hi, solver, False)
+            info["solver_steps"].append(rec)
+            if ok:
+                best = (hi, R, S)
+                break
+            hi *= 4.0
+        if best is None:
+            raise InfeasibleError(
+                f"hinfsyn_lmi: the LMIs (3.5.1)-(3.5.3) are infeasible for every gamma up to {hi:.3g} "
+                f"with trace(R) + trace(S) <= rs_bound (scaled coordinates). "
+                "Try a larger rs_bound or check the plant scaling.")
+        lo = 0.0
+        if hi == float(gamma_hi or 1.0):
+            # the first guess was feasible: look downwards geometrically
+            g = hi
+            while True:
+                g = g / 4.0
+                ok, R, S, rec = self.feasible(g, solver, False)
+                info["solver_steps"].append(rec)
+                if not ok:
+                    lo = g
+                    break
+                best = (g, R, S)
+                if g < 1e-8:
+                    lo = 0.0
+                    break
+        else:
+            lo = hi / 4.0
+        hi = best[0]
+        while hi - lo > rtol * hi:
+            mid = np.sqrt(lo * hi) if lo > 0 else 0.5 * hi
+            ok, R, S, rec = self.feasible(mid, solver, False)
+            info["solver_steps"].append(rec)
+            if ok:
+                hi, best = mid, (mid, R, S)
+            else:
+                lo = mid
+        return best[0], best[1], best[2], lo
+
+# --------------------------------------------------------------------------- main entry
+def hinfsyn_lmi(P, nmeas: int, ncon: int, *, gamma: float | None = None, gamma_rtol: float = 1e-3,
+                solver: str = "CLARABEL", solver_fallback: bool = True,
+                state_scaling: str = "balance", io_scaling: bool = True,
+                rs_bound: float = 1e7, lmi_margin: float = 1e-8,
+                center_etas=(1.5, 1.2, 1.05, 1.01, 1.0),
+                order_tol: float = 1e-6, verify_rtol: float = 1e-6,
+                verify_crosscheck: bool = True) -> HinfSynthesisResult:
+    """gamma-suboptimal H-infinity output-feedback synthesis by LMIs.
+
+    Parameters
+    ----------
+    P : control.StateSpace
+        Generalized plant, inputs ``[w, u]``, outputs ``[z, y]``.
+    nmeas, ncon : int
+        Number of measurements (last outputs) and controls (last inputs).
+    gamma : float, optional
+        Fixed performance level.  ``None`` (default) minimizes gamma.
+    gamma_rtol : float
+        Relative slack above the LMI optimum at which the controller is built,
+        ``gamma_1 = gamma_lmi (1 + gamma_rtol)``; ``gamma`` is therefore within
+        ``gamma_rtol`` of the optimum of the (bounded) LMI problem.
+    solver : {"CLARABEL", "SCS"}
+        SDP solver; the other one is tried if it fails and ``solver_fallback``.
+    state_scaling : {"balance", "none"}
+        Diagonal state similarity (SLICOT TB01ID balancing) before synthesis.
+    io_scaling : bool
+        Normalize the control and measurement channels (unit-norm columns of
+        ``[B2; D12]`` and rows of ``[C2, D21]``).
+    rs_bound : float
+        Bound ``R, S <= rs_bound I`` (scaled coordinates).  Needed when the
+        infimum is not attained (imaginary-axis poles/zeros); larger values get
+        closer to the infimum at the price of conditioning.  Default ``1e4``.
+    coupling_eta : float
+        Step-2 coupling ``[[R, eta I], [eta I, S]] >= 0`` (``eta >= 1``; 1 recovers
+        (3.5.3)).  ``eta > 1`` keeps ``I - R S`` well away from singular, i.e. a
+        full-order, well-conditioned ``X_cl``.  Relaxed to 1 automatically if
+        infeasible at ``gamma_1``.
+    lmi_margin : float
+        Strict LMIs are imposed as ``<= -lmi_margin I``.
+    order_tol : float
+        Singular values of ``I - R S`` below ``order_tol * sigma_max`` are
+        dropped (reduced-order controller, ``rank(I - R S) = k < n``).
+    verify_rtol, verify_crosscheck
+        Passed to :func:`~lmicontrol.analysis.verify.verify_controller`.
+
+    Returns
+    -------
+    HinfSynthesisResult
+
+    Raises
+    ------
+    NotStabilizableError
+        ``(A, B2)`` not stabilizable or ``(C2, A)`` not detectable.
+    InfeasibleError
+        The LMIs are infeasible at the requested ``gamma`` (or within ``rs_bound``).
+    SolverError
+        The SDP solvers failed.
+    VerificationError
+        The reconstructed controller failed the independent check.
+    """
+    t_start = time.perf_counter()
+    pp = partition_plant(P, nmeas, ncon)
+    n, m1, m2, p1, p2 = pp["n"], pp["m1"], pp["m2"], pp["p1"], pp["p2"]
+    A, B1, B2, C1, C2 = pp["A"], pp["B1"], pp["B2"], pp["C1"], pp["C2"]
+    D11, D12, D21, D22 = pp["D11"], pp["D12"], pp["D21"], pp["D22"]
+    if gamma is not None and not gamma > 0:
+        raise ValueError(f"hinfsyn_lmi: gamma must be positive, got {gamma}")
+    check_stabilizable_detectable(A, B2, C2)
+    info: dict = {"solver_steps": []}
+
+    # ---------------------------------------------------------------- scaling
+    if state_scaling == "balance" and n:
+        t = _balance_states(A, np.hstack([B1, B2]), np.vstack([C1, C2]))
+    elif state_scaling in ("none", None):
+        t = np.ones(n)
+    else:
+        raise ValueError(f"hinfsyn_lmi: unknown state_scaling {state_scaling!r}")
+    As = A * t[None, :] / t[:, None]          # T^-1 A T
+    B1s, B2s = B1 / t[:, None], B2 / t[:, None]
+    C1s, C2s = C1 * t[None, :], C2 * t[None, :]
+    if io_scaling:
+        cu = np.linalg.norm(np.vstack([B2s, D12]), axis=0)
+        su = 1.0 / np.where(cu > 0, cu, 1.0)
+        ry = np.linalg.norm(np.hstack([C2s, D21]), axis=1)
+        sy = np.where(ry > 0, ry, 1.0)
+    else:
+        su, sy = np.ones(m2), np.ones(p2)
+    # u = Su u~, y = Sy y~  ->  B2 Su, D12 Su, Sy^-1 C2, Sy^-1 D21
+    B2s, D12s = B2s * su[None, :], D12 * su[None, :]
+    C2s, D21s = C2s / sy[:, None], D21 / sy[:, None]
+    info.update(state_scaling=t, u_scaling=su, y_scaling=sy, rs_bound=rs_bound,
+                lmi_margin=lmi_margin)
+
+    # ---------------------------------------------------------------- LMIs in R, S
+    NR = _null(np.hstack([B2s.T, D12s.T]))          # (n+p1) x r1
+    NS = _null(np.hstack([C2s, D21s]))              # (n+m1) x r2
+    lmis = _RSLmis(As, B1s, C1s, D11, NR, NS, rs_bound, lmi_margin)
+    In = np.eye(n)
+    gamma_txt = f"gamma = {gamma:.6g}" if gamma is not None else "gamma minimized"
+
+    if gamma is not None:
+        ok, Rv, Sv, rec = lmis.feasible(gamma, solver, solver_fallback)
+        info["solver_steps"].append(rec)
+        if not ok:
+            if rec["status"] in (cp.INFEASIBLE, cp.INFEASIBLE_INACCURATE, "solver failed"):
+                raise InfeasibleError(
+                    f"hinfsyn_lmi: the LMIs (3.5.1)-(3.5.3) are infeasible at gamma = {gamma:.6g} "
+                    f"(solver status: {rec['status']}; bound trace(R) + trace(S) <= {rs_bound:g} in scaled "
+                    "coordinates): no controller achieves this performance level. Try a larger gamma, "
+                    "gamma=None to minimize it, or a larger rs_bound.")
+            raise SolverError(
+                f"hinfsyn_lmi: at gamma = {gamma:.6g} the solver returned a point (status {rec['status']}) "
+                f"that does not satisfy the LMIs (3.5.1)-(3.5.3) (max eigenvalues {rec['check']}). "
+                "Try the other solver, a larger gamma, or a smaller rs_bound.")
+        gamma_lmi = gamma_1 = float(gamma)
+    else:
+        gamma_lmi, Rv, Sv, lo = lmis.bisect(gamma_rtol, solver, solver_fallback, info)
+        info["gamma_lower"] = lo
+        gamma_1 = gamma_lmi * (1 + gamma_rtol)
+        chk = lmis.check(Rv, Sv, gamma_lmi)
+        cmargin = 0.5 * min(-chk[0], -chk[1])   # the bisection point keeps this margin at gamma_1
+        info["center_margin"] = cmargin
+        eta, Rc, Sc = lmis.center(gamma_1, center_etas, solver, solver_fallback, info, margin=cmargin)
+        info["coupling_eta_used"] = eta
+        if eta is not None:
+            Rv, Sv = Rc, Sc
+        else:
+            gamma_1 = gamma_lmi     # keep the certified bisection point
+    info["gamma_step1"] = gamma_lmi
+    Rv, Sv = _sym(Rv), _sym(Sv)
+    info["R_eig"] = (float(np.linalg.eigvalsh(Rv).min()), float(np.linalg.eigvalsh(Rv).max()))
+    info["S_eig"] = (float(np.linalg.eigvalsh(Sv).min()), float(np.linalg.eigvalsh(Sv).max()))
+    info["trace_RS"] = float(np.trace(Rv) + np.trace(Sv))
+
+    # ---------------------------------------------------------------- reconstruction
+    U, sig, Vt = np.linalg.svd(In - Rv @ Sv)
+    # I - R S is compared with I (unit scale); the floor accounts for the rounding of R S
+    drop = max(order_tol, 100 * np.finfo(float).eps * np.linalg.norm(Rv, 2) * np.linalg.norm(Sv, 2))
+    k = int(np.sum(sig > drop)) if n else 0
+    info["order_drop_threshold"] = drop
+    info["I_minus_RS_singular_values"] = sig
+    M = U[:, :k] * np.sqrt(sig[:k])[None, :]
+    N = Vt[:k].T * np.sqrt(sig[:k])[None, :]
+    # X_cl [[I, R], [0, M^T]] = [[S, I], [N^T, 0]]   (least squares if k < n)
+    lhs = np.block([[In, Rv], [np.zeros((k, n)), M.T]])          # (n+k) x 2n
+    rhs = np.block([[Sv, In], [N.T, np.zeros((k, n))]])          # (n+k) x 2n
+    Xcl = np.linalg.lstsq(lhs.T, rhs.T, rcond=None)[0].T
+    Xcl = _sym(Xcl)
+    ev = np.linalg.eigvalsh(Xcl)
+    info["Xcl_eig"] = (float(ev.min()), float(ev.max()))
+    if ev.min() <= 0:
+        raise SolverError(f"hinfsyn_lmi: reconstructed X_cl is not positive definite (min eig {ev.min():.3g}) "
+                          f"at {gamma_txt}; the (R, S) point is too close to the boundary of (3.5.3). "
+                          "Try a smaller rs_bound or a larger gamma_rtol.")
+
+    Theta, g_theta, st3 = _solve_theta(As, B1s, B2s, C1s, C2s, D11, D12s, D21s, Xcl, k, gamma_1,
+                                       lmi_margin, solver, solver_fallback, info)
+    AK, BK, CK, DK = Theta[:k, :k], Theta[:k, k:], Theta[k:, :k], Theta[k:, k:]
+    # back to original u, y: u = Su u~, y~ = Sy^-1 y
+    BK = BK / sy[None, :]
+    CK = CK * su[:, None]
+    DK = (DK * su[:, None]) / sy[None, :]
+    K = control.ss(AK, BK, CK, DK) if k else control.ss([], [], [], DK)
+    if np.any(D22 != 0):
+        # synthesized for y0 = y - D22 u: u = K0 (y - D22 u)  ->  K = (I + K0 D22)^-1 K0
+        K = control.feedback(K, control.ss(D22), sign=-1)
+    info["time_synthesis"] = time.perf_counter() - t_start
+
+    # ---------------------------------------------------------------- verification
+    ver = verify_controller(P, K, nmeas, ncon, gamma_1, rtol=verify_rtol, crosscheck=verify_crosscheck)
+    info["verification"] = ver
+    info["time_total"] = time.perf_counter() - t_start
+    return HinfSynthesisResult(controller=K, gamma=gamma_1, gamma_lmi=gamma_lmi, order=k,
+                               verified_norm=ver["verified_norm"],
+                               closed_loop=closed_loop(P, K, nmeas, ncon), info=info)
+
+
+def _solve_theta(A, B1, B2, C1, C2, D11, D12, D21, Xcl, k, gamma_1, margin, solver, fallback, info):
+    """Solve the bounded-real LMI (3.5.4) for Theta at fixed X_cl and gamma_1 (min ||Theta||_F)."""
+    n, m1, m2, p1, p2 = A.shape[0], B1.shape[1], B2.shape[1], C1.shape[0], C2.shape[0]
+    nk = n + k
+    A0 = np.block([[A, np.zeros((n, k))], [np.zeros((k, n)), np.zeros((k, k))]])
+    B0 = np.vstack([B1, np.zeros((k, m1))])
+    C0 = np.hstack([C1, np.zeros((p1, k))])
+    beta = np.block([[np.zeros((n, k)), B2], [np.eye(k), np.zeros((k, m2))]])
+    Cc = np.block([[np.zeros((k, n)), np.eye(k)], [C2, np.zeros((p2, k))]])
+    D12c = np.hstack([np.zeros((p1, k)), D12])
+    D21c = np.vstack([np.zeros((k, m1)), D21])
+    Pm = np.hstack([beta.T @ Xcl, np.zeros((k + m2, m1)), D12c.T])
+    Qm = np.hstack([Cc, D21c, np.zeros((k + p2, p1))])
+    g = cp.Parameter(nonneg=True, value=gamma_1)
+    Psi_const = np.block([[A0.T @ Xcl + Xcl @ A0, Xcl @ B0, C0.T],
+                          [B0.T @ Xcl, np.zeros((m1, m1)), D11.T],
+                          [C0, D11, np.zeros((p1, p1))]])
+    Gm = np.zeros_like(Psi_const)
+    Gm[nk:, nk:] = -np.eye(m1 + p1)
+    # Congruence diag(T, I, I) with T^T X_cl T = I: mathematically the same LMI, but
+    # with unit-scale closed-loop Lyapunov matrix -- much better conditioned data.
+    lam, V = np.linalg.eigh(Xcl)
+    T = V / np.sqrt(lam)[None, :]
+    Dc = sla.block_diag(T, np.eye(m1 + p1))
+    Psi_const = _sym(Dc.T @ Psi_const @ Dc)
+    Pm, Qm = Pm @ Dc, Qm @ Dc
+    Psi = Psi_const + gamma_1 * Gm
+    Gam, Lam = Pm.T, Qm                      # L(Theta) = Psi + Gam Theta Lam + (Gam Theta Lam)^T
+    t0 = time.perf_counter()
+    Theta, lmax, rho = _explicit_theta(Psi, Gam, Lam)
+    scale = max(1.0, np.abs(Psi).max())
+    info["controller_lmi_explicit"] = dict(max_eig=lmax, rho=rho, time=time.perf_counter() - t0)
+    if Theta is not None and lmax < -margin:
+        info["solver_steps"].append(dict(step="controller (explicit projection-lemma formula)",
+                                         solver="numpy", status="optimal",
+                                         time=time.perf_counter() - t0, check=lmax))
+        return Theta, gamma_1, "explicit"
+    # fall back to the SDP in Theta
+    g = cp.Parameter(nonneg=True, value=gamma_1)
+    Theta = cp.Variable((k + m2, k + p2), name="Theta")
+    PTQ = Pm.T @ Theta @ Qm
+    L = Psi_const + g * Gm + PTQ + PTQ.T
+    N = L.shape[0]
+    prob = cp.Problem(cp.Minimize(0), [_sym(L) << -margin * np.eye(N)])
+    st, used, dt = _solve(prob, solver, fallback, "controller LMI (3.5.4)", f"gamma = {gamma_1:.6g}")
+    chk = None
+    if Theta.value is not None:
+        chk = float(np.linalg.eigvalsh(_sym(Psi + Gam @ Theta.value @ Lam + (Gam @ Theta.value @ Lam).T)).max())
+    info["solver_steps"].append(dict(step="controller (SDP)", solver=used, status=st, time=dt, check=chk))
+    if st in (cp.INFEASIBLE, cp.INFEASIBLE_INACCURATE) or Theta.value is None:
+        raise SolverError(
+            f"hinfsyn_lmi: the controller LMI (3.5.4) is infeasible at gamma = {gamma_1:.6g} although "
+            "(3.5.1)-(3.5.3) were feasible: numerical trouble (ill-conditioned X_cl, cond "
+            f"{np.linalg.cond(Xcl):.3g}). Try a larger gamma_rtol or a smaller rs_bound.")
+    return np.asarray(Theta.value), gamma_1, st
+
+
+def _explicit_theta(Psi, Gam, Lam, factors=(2.0, 10.0, 100.0, 1.2, 1e3, 1e4)):
+    """Explicit solution of ``Psi + Gam Theta Lam + (Gam Theta Lam)^T < 0`` (projection lemma).
+
+    Skelton, Iwasaki & Grigoriadis (1998, Thm 2.3.12) with ``R = rho I`` and
+    ``L = 0``: ``Theta = -rho Gam^T Phi Lam^T (Lam Phi Lam^T)^-1`` with
+    ``Phi = (rho Gam Gam^T - Psi)^-1 > 0``.  ``rho`` is tried at several multiples
+    of its smallest admissible value; the candidate with the most negative
+    largest eigenvalue is returned as ``(Theta, max_eig, rho)`` (``Theta`` None if
+    no admissible ``rho`` exists, i.e. ``Gam_perp^T Psi Gam_perp`` is not negative
+    definite).
+    """
+    U, sg, _ = np.linalg.svd(Gam, full_matrices=True)
+    r = int(np.sum(sg > 1e-12 * sg[0]))
+    U1, U2, sg = U[:, :r], U[:, r:], sg[:r]
+    Ph = U.T @ Psi @ U
+    P11, P12, P22 = Ph[:r, :r], Ph[:r, r:], Ph[r:, r:]
+    if U2.shape[1]:
+        ev22 = np.linalg.eigvalsh(P22)
+        if ev22.max() >= 0:
+            return None, np.inf, None
+        W = P11 + P12 @ np.linalg.solve(-P22, P12.T)
+    else:
+        W = P11
+    W = _sym(W / sg[:, None] / sg[None, :])
+    rho_min = max(float(np.linalg.eigvalsh(W).max()), 1e-12 * max(1.0, np.abs(W).max()))
+    best = (None, np.inf, None)
+    for f in factors:
+        rho = f * rho_min
+        try:
+            Phi = np.linalg.inv(rho * Gam @ Gam.T - Psi)
+            Phi = _sym(Phi)
+            LPL = Lam @ Phi @ Lam.T
+            Theta = -rho * Gam.T @ Phi @ Lam.T @ np.linalg.inv(LPL)
+        except np.linalg.LinAlgError:
+            continue
+        GTL = Gam @ Theta @ Lam
+        lmax = float(np.linalg.eigvalsh(_sym(Psi + GTL + GTL.T)).max())
+        if lmax < best[1]:
+            best = (Theta, lmax, rho)
+    return best
