@@ -1,0 +1,870 @@
+"""LFT gain-scheduled H-infinity synthesis (Apkarian & Gahinet 1995; thesis section 4.3).
+
+The LPV plant is an upper LFT ``F_u(P(s), Theta)`` in normalized parameters,
+``Theta = blockdiag(theta_1 I_r1, ..., theta_K I_rK)``, ``|theta_i| <= 1``
+(4.3.1)-(4.3.8).  The controller ``K(s)`` has inputs ``[y, theta-channel]`` and
+outputs ``[u, theta-channel]`` and is scheduled as ``u = F_l(K, Theta) y``
+(4.3.6), positive feedback.  Plant ordering (4.3.8): inputs
+``[theta-channel (r), w (m1), u (m2)]``, outputs ``[theta-channel (r), z (p1), y (p2)]``.
+
+Algorithm
+---------
+1. LMIs (4.3.9)-(4.3.12) in ``(R, S, L3, J3)`` with ``L3, J3`` in the set
+   ``L_Delta`` of matrices commuting with Theta (a full symmetric block per
+   parameter, scalar for a non-repeated one); gamma minimized by bisection.
+2. Reconstruction (section 4.3.1): ``M N^T = I - R S`` from the SVD, ``X_cl``
+   from (4.3.17), the scaling ``L`` of (4.3.18)-(4.3.19) and the LMI
+   (4.3.21)-(4.3.23) for the controller data ``Omega``.
+3. Verification: every returned controller is checked at the corners of the
+   parameter box and at random frozen Theta (seeded): closed loop internally
+   stable and H-infinity norm at most gamma; a failure raises
+   :class:`~lmicontrol.errors.VerificationError`.
+
+Scalings of the parameter channels
+----------------------------------
+The thesis LMIs (``scaling_form="thesis"``) put gamma on the theta channels as
+well: ``-gamma L`` and ``-gamma L^-1`` (4.3.9), (4.3.10), (4.3.22).  The
+scaled-small-gain certificate they give is ``||T|| < gamma`` for *all*
+trajectories with ``||Theta(t)|| <= 1/gamma`` -- it covers the normalized
+box only when gamma <= 1 (the missile, gamma ~ 0.34).  ``scaling_form="unit"``
+uses ``-L`` and ``-L^-1`` on the theta channels and gamma only on the
+performance channel, which certifies ``||T|| < gamma`` for ``||Theta(t)|| <= 1``
+whatever gamma; gamma then enters linearly and is minimized in one SDP.
+
+Numerical safeguards (all options of :class:`LFTSynthesisOptions`, measured on
+the missile, whose data span 0.2 to 1e4 rad/s):
+
+* ``frequency_scale``: time scaling ``s -> s / omega_s`` of the plant, undone on
+  the controller;
+* ``bound_variables``: at the final gamma, minimize a bound ``kappa`` with
+  ``R, S, L3, J3 <= kappa I`` (keeps ``I - R S`` and ``X_cl`` away from
+  singularity);
+* ``L2 = I`` and ``L1 = (L3 - J3^-1)^-1`` so that ``L`` commutes with the
+  structure (the thesis's ``L2 = U^T`` from an SVD does not, for repeated blocks);
+* symmetric split ``M = U Sigma^1/2``, ``N = V Sigma^1/2``;
+* the Omega LMI solved after the congruence ``diag(X_cl^-1/2, I, I)``.
+"""
+from __future__ import annotations
+
+import time
+import warnings
+from dataclasses import dataclass, field, asdict
+
+import numpy as np
+import scipy.linalg as sla
+import control
+import cvxpy as cp
+
+from ..errors import ConfigError, InfeasibleError, SolverError, VerificationError
+from ..lft import theta_matrix, upper_lft, lower_lft
+
+__all__ = ["LFTSynthesisOptions", "LFTGainScheduledResult", "lft_gain_scheduled_hinf",
+           "partition_lft_plant", "verify_gain_scheduled"]
+
+
+# --------------------------------------------------------------------------------------
+# Options and result
+# --------------------------------------------------------------------------------------
+@dataclass
+class LFTSynthesisOptions:
+    """Options of :func:`lft_gain_scheduled_hinf`.
+
+    Attributes
+    ----------
+    scaling_form : {"thesis", "unit"}
+        See the module docstring.  ``"thesis"`` reproduces (4.3.9)-(4.3.12)
+        (certificate for ``||Theta|| <= 1/gamma``); ``"unit"`` certifies the
+        normalized box ``||Theta|| <= 1``.
+    gamma_backoff : float
+        The controller is reconstructed at ``gamma = gamma_backoff * gamma_lmi``
+        (the LMIs are badly conditioned at the optimum).
+    bisection_rtol : float
+        Relative width of the final gamma bracket.
+    gamma_upper : float
+        First upper bound tried (doubled until feasible, at most ``gamma_max``).
+    gamma_max : float
+    frequency_scale : float or "auto"
+        ``omega_s`` of the time scaling ``s -> s / omega_s`` (1: none).  ``"auto"``
+        takes the geometric mean of the smallest and largest nonzero eigenvalue
+        moduli of ``A``.
+    bound_variables : bool
+        Minimize ``kappa`` with ``R, S, L3, J3 <= kappa I`` at the final gamma.
+    kappa_max : float
+        Hard bound on ``kappa`` during the bisection (keeps the SDPs bounded).
+    reconstruction_split : float
+        ``(R, S, L3, J3)`` for the reconstruction are computed at
+        ``gamma_rs = gamma / gamma_backoff ** reconstruction_split`` and the
+        Omega LMI at ``gamma``; the gap is the strictness margin of (4.3.21)
+        (0: none, the Omega LMI is then only feasible up to round-off).  With a
+        prescribed gamma, ``gamma_rs`` falls back on gamma if infeasible.
+    kappa_relax : float or None
+        After the smallest ``kappa*``, the margin ``t`` of (4.3.9), (4.3.10)
+        (``<= -t I``) is maximized under ``kappa <= kappa_relax kappa*``
+        (None: skip).  Needed because the outer factors contain directions where
+        gamma does not enter, whose margin is otherwise only ``lmi_margin``.
+    coupling_beta : float
+        In the final (reconstruction) solve only, the coupling LMIs (4.3.11),
+        (4.3.12) are tightened to ``[[R, beta I], [beta I, S]] >= 0`` and
+        ``[[L3, beta I], [beta I, J3]] >= 0``.
+    rebalance_iterations : int
+        Before the final solve, the plant is put in coordinates where the
+        previous solution is balanced (``R = S`` diagonal by a state
+        similarity; ``L3 = J3`` by a theta-channel transformation commuting
+        with Theta).  Neither changes the problem, only its conditioning.
+    feasibility_rtol : float
+        A solver point is accepted when the largest eigenvalue of every LMI
+        (checked in numpy) is below ``feasibility_rtol (1 + kappa)``.
+    lmi_margin : float
+        Strictness: every strict LMI is imposed as ``<= -lmi_margin I``.
+    coupling_margin : float
+        ``[[R, I], [I, S]] >= coupling_margin I`` and the same for ``(L3, J3)``;
+        the latter must be strictly positive definite for ``L1`` to exist.
+    omega_congruence : bool
+        Solve the Omega LMI after the congruence with ``X_cl^-1/2``.
+    omega_margin_fraction : float
+        The Omega LMI is solved in two steps: the best margin ``t*`` (most
+        negative largest eigenvalue) under ``||Omega|| <= omega_norm_bound``,
+        then the smallest ``||Omega||`` keeping ``omega_margin_fraction * t*``.
+    omega_norm_bound : float
+    solver : str
+        cvxpy solver name (``"CLARABEL"`` or ``"SCS"``).
+    n_random : int
+        Random frozen Theta for the verification (in addition to the corners).
+    seed : int
+        Seed of the verification RNG.
+    verify_rtol : float
+        Frozen closed-loop norms may exceed gamma by this relative amount.
+    verify_crosscheck : {"corners", "all", "none"}
+        Where the norm is cross-checked by the Hamiltonian method (slower).
+    """
+
+    scaling_form: str = "thesis"
+    gamma_backoff: float = 1.1
+    bisection_rtol: float = 2e-3
+    gamma_upper: float = 1.0
+    gamma_max: float = 1e6
+    frequency_scale: float | str = 1.0
+    bound_variables: bool = True
+    kappa_max: float = 1e9
+    lmi_margin: float = 1e-7
+    coupling_margin: float = 1e-7
+    reconstruction_split: float = 0.5
+    kappa_relax: float | None = 10.0
+    coupling_beta: float = 1.05
+    rebalance_iterations: int = 1
+    feasibility_rtol: float = 1e-8
+    omega_congruence: bool = True
+    omega_margin_fraction: float = 0.5
+    omega_norm_bound: float = 1e6
+    solver: str = "CLARABEL"
+    n_random: int = 200
+    seed: int = 0
+    verify_rtol: float = 1e-6
+    verify_crosscheck: str = "corners"
+
+    def __post_init__(self):
+        if self.scaling_form not in ("thesis", "unit"):
+            raise ConfigError(f"scaling_form must be 'thesis' or 'unit', not {self.scaling_form!r}")
+        if not self.gamma_backoff >= 1.0:
+            raise ConfigError("gamma_backoff must be >= 1")
+        if self.verify_crosscheck not in ("corners", "all", "none"):
+            raise ConfigError("verify_crosscheck must be 'corners', 'all' or 'none'")
+        if not (isinstance(self.frequency_scale, str) and self.frequency_scale == "auto"):
+            if not float(self.frequency_scale) > 0:
+                raise ConfigError("frequency_scale must be > 0 or 'auto'")
+
+
+@dataclass
+class LFTGainScheduledResult:
+    """Result of :func:`lft_gain_scheduled_hinf`.
+
+    Attributes
+    ----------
+    controller : control.StateSpace
+        ``K(s)``, inputs ``[y (p2), theta-channel (r)]``, outputs
+        ``[u (m2), theta-channel (r)]`` (4.3.13); scheduled as ``u = F_l(K, Theta) y``.
+    gamma : float
+        Performance level the controller was built for and verified against.
+    gamma_lmi : float
+        Optimal gamma of the LMIs (4.3.9)-(4.3.12) (upper end of the bisection bracket).
+    order : int
+        Number of controller states ``k``.
+    block_sizes : list of int
+        ``[r_1, ..., r_K]`` of Theta.
+    frozen_worst_norm : float
+        Largest closed-loop H-infinity norm over the verified frozen Theta.
+    frozen_points : int
+        Number of frozen Theta checked (corners + random).
+    info : dict
+        Timings, solver data, conditioning, scaling form, the certified
+        ``||Theta||`` radius, the frozen Theta of the worst norm, ...
+    """
+
+    controller: control.StateSpace
+    gamma: float
+    gamma_lmi: float
+    order: int
+    block_sizes: list
+    frozen_worst_norm: float
+    frozen_points: int
+    info: dict = field(default_factory=dict)
+
+    @property
+    def r(self) -> int:
+        return int(sum(self.block_sizes))
+
+    def scheduled(self, theta) -> control.StateSpace:
+        """Frozen controller ``F_l(K, Theta(theta))`` at normalized ``theta``."""
+        return lower_lft(self.controller, theta_matrix(theta, self.block_sizes), self.r)
+
+
+# --------------------------------------------------------------------------------------
+# Plant partition (4.3.8)
+# --------------------------------------------------------------------------------------
+def _abcd(sys):
+    sys = control.ss(sys)
+    n, m, p = sys.nstates, sys.ninputs, sys.noutputs
+    return (np.asarray(sys.A, float).reshape(n, n), np.asarray(sys.B, float).reshape(n, m),
+            np.asarray(sys.C, float).reshape(p, n), np.asarray(sys.D, float).reshape(p, m))
+
+
+def partition_lft_plant(P, block_sizes, nmeas: int, ncon: int) -> dict:
+    """Split ``P`` of (4.3.8) into its blocks.
+
+    Returns
+    -------
+    dict
+        ``A, B_th, B1, B2, C_th, C1, C2, D_thth, D_th1, D_th2, D_1th, D11, D12,
+        D_2th, D21, D22`` and the sizes ``n, r, m1, m2, p1, p2``.
+    """
+    A, B, C, D = _abcd(P)
+    r = int(sum(block_sizes))
+    n = A.shape[0]
+    m, p = B.shape[1], C.shape[0]
+    m1, p1 = m - r - ncon, p - r - nmeas
+    if min(m1, p1) < 0 or ncon < 1 or nmeas < 1:
+        raise ConfigError(f"partition_lft_plant: plant with {m} inputs / {p} outputs cannot hold "
+                          f"r = {r} theta channels, {ncon} controls and {nmeas} measurements")
+    iu = [slice(0, r), slice(r, r + m1), slice(r + m1, m)]
+    iy = [slice(0, r), slice(r, r + p1), slice(r + p1, p)]
+    out = dict(A=A, B_th=B[:, iu[0]], B1=B[:, iu[1]], B2=B[:, iu[2]],
+               C_th=C[iy[0]], C1=C[iy[1]], C2=C[iy[2]], n=n, r=r, m1=m1, m2=ncon, p1=p1, p2=nmeas)
+    names = ["th", "1", "2"]
+    for a, ra in zip(names, iy):
+        for b, cb in zip(names, iu):
+            key = "D11" if (a, b) == ("1", "1") else "D12" if (a, b) == ("1", "2") else \
+                "D21" if (a, b) == ("2", "1") else "D22" if (a, b) == ("2", "2") else f"D_{a}{b}"
+            out[key] = D[ra, cb]
+    return out
+
+
+# --------------------------------------------------------------------------------------
+# Helpers
+# --------------------------------------------------------------------------------------
+def _sym(expr):
+    return 0.5 * (expr + expr.T)
+
+
+def _structured_variable(block_sizes, name):
+    """Symmetric variable in L_Delta: one full symmetric block per parameter (4.3.12)."""
+    blocks = [cp.Variable((ri, ri), symmetric=True, name=f"{name}{i}") for i, ri in enumerate(block_sizes)]
+    r = int(sum(block_sizes))
+    if len(blocks) == 1:
+        return blocks[0], blocks
+    rows = []
+    for i, Bi in enumerate(blocks):
+        row = []
+        for j, rj in enumerate(block_sizes):
+            row.append(Bi if i == j else np.zeros((block_sizes[i], rj)))
+        rows.append(row)
+    return cp.bmat(rows), blocks
+
+
+def _blkdiag(*mats):
+    """Block diagonal of numpy arrays and/or cvxpy expressions."""
+    sizes = [(m.shape[0], m.shape[1]) for m in mats]
+    rows = []
+    for i, Mi in enumerate(mats):
+        rows.append([Mi if i == j else np.zeros((sizes[i][0], sizes[j][1])) for j in range(len(mats))])
+    return cp.bmat(rows)
+
+
+def _frequency_scale(A, option):
+    if isinstance(option, str):
+        mod = np.abs(np.linalg.eigvals(A)) if A.size else np.array([])
+        mod = mod[mod > 1e-9 * max(1.0, mod.max(initial=0.0))]
+        return float(np.sqrt(mod.min() * mod.max())) if mod.size else 1.0
+    return float(option)
+
+
+def _solve(problem, solver):
+    try:
+        problem.solve(solver=solver)
+    except cp.error.SolverError as exc:
+        return "solver_error:" + str(exc)[:120]
+    return problem.status
+
+
+# --------------------------------------------------------------------------------------
+# Step 1: the LMIs (4.3.9)-(4.3.12)
+# --------------------------------------------------------------------------------------
+class _CharacterizationLMIs:
+    """The LMI system (4.3.9)-(4.3.12) for a plant partition (generalized to m1 != p1)."""
+
+    def __init__(self, parts, block_sizes, options: LFTSynthesisOptions):
+        self.p = parts
+        self.block_sizes = list(block_sizes)
+        self.opt = options
+        p = parts
+        n, r, m1, p1 = p["n"], p["r"], p["m1"], p["p1"]
+        self.B1h = np.hstack([p["B_th"], p["B1"]])                       # hat B1
+        self.C1h = np.vstack([p["C_th"], p["C1"]])                       # hat C1
+        self.D11h = np.block([[p["D_thth"], p["D_th1"]], [p["D_1th"], p["D11"]]])
+        D12h = np.vstack([p["D_th2"], p["D12"]])
+        D21h = np.hstack([p["D_2th"], p["D21"]])
+        # Outer factors N_R, N_S: bases of ker [B2^T, D12h^T] and ker [C2, D21h].
+        NR0 = sla.null_space(np.hstack([p["B2"].T, D12h.T]))
+        NS0 = sla.null_space(np.hstack([p["C2"], D21h]))
+        self.NR = sla.block_diag(NR0, np.eye(r + m1))
+        self.NS = sla.block_diag(NS0, np.eye(r + p1))
+
+    def build(self, gamma, gamma_is_variable=False, beta=1.0, margin=None):
+        """cvxpy variables and constraints at fixed gamma (or gamma a variable, unit form).
+
+        ``beta`` tightens the coupling LMIs to ``[[R, beta I], [beta I, S]] >= 0``;
+        ``margin`` (a cvxpy expression ``t``) imposes (4.3.9), (4.3.10) as ``<= -t I``
+        instead of ``<= -lmi_margin I``.
+        """
+        p, opt = self.p, self.opt
+        n, r, m1, p1 = p["n"], p["r"], p["m1"], p["p1"]
+        A = p["A"]
+        R = cp.Variable((n, n), symmetric=True, name="R")
+        S = cp.Variable((n, n), symmetric=True, name="S")
+        if r:
+            L3, _ = _structured_variable(self.block_sizes, "L3_")
+            J3, _ = _structured_variable(self.block_sizes, "J3_")
+        g_perf = cp.Variable(nonneg=True, name="gamma") if gamma_is_variable else gamma
+        g_th = 1.0 if (opt.scaling_form == "unit" or gamma_is_variable) else gamma
+
+        def scal(Y3, q):  # diag(g_th Y3, g_perf I_q)   -- theta channels, performance channels
+            perf = g_perf * np.eye(q) if q else None
+            if r and q:
+                return _blkdiag(g_th * Y3, perf)
+            return g_th * Y3 if r else perf
+
+        def plain(Y3, q):  # diag(Y3, I_q)
+            if r and q:
+                return _blkdiag(Y3, np.eye(q))
+            return Y3 if r else np.eye(q)
+
+        # (4.3.9), generalized: N_R^T [[AR+RA', R C1h', B1h Jin], [C1h R, -Gout(J3), D11h Jin],
+        #                              [Jin B1h', Jin D11h', -Gin(J3)]] N_R < 0
+        Jin = plain(J3 if r else None, m1)
+        lmi_R = cp.bmat([
+            [A @ R + R @ A.T, R @ self.C1h.T, self.B1h @ Jin],
+            [self.C1h @ R, -scal(J3 if r else None, p1), self.D11h @ Jin],
+            [Jin @ self.B1h.T, Jin @ self.D11h.T, -scal(J3 if r else None, m1)]])
+        # (4.3.10): N_S^T [[A'S+SA, S B1h, C1h' Lout], [B1h' S, -Gin(L3), D11h' Lout],
+        #                  [Lout C1h, Lout D11h, -Gout(L3)]] N_S < 0
+        Lout = plain(L3 if r else None, p1)
+        lmi_S = cp.bmat([
+            [A.T @ S + S @ A, S @ self.B1h, self.C1h.T @ Lout],
+            [self.B1h.T @ S, -scal(L3 if r else None, m1), self.D11h.T @ Lout],
+            [Lout @ self.C1h, Lout @ self.D11h, -scal(L3 if r else None, p1)]])
+        eps, cm = (opt.lmi_margin if margin is None else margin), opt.coupling_margin
+        kappa = cp.Variable(nonneg=True, name="kappa")
+        cons = [
+            _sym(self.NR.T @ lmi_R @ self.NR) << -eps * np.eye(self.NR.shape[1]),
+            _sym(self.NS.T @ lmi_S @ self.NS) << -eps * np.eye(self.NS.shape[1]),
+            _sym(cp.bmat([[R, beta * np.eye(n)], [beta * np.eye(n), S]])) >> cm * np.eye(2 * n),   # (4.3.11)
+            R << kappa * np.eye(n), S << kappa * np.eye(n), kappa <= opt.kappa_max,
+        ]
+        if r:
+            cons += [_sym(cp.bmat([[L3, beta * np.eye(r)], [beta * np.eye(r), J3]])) >> cm * np.eye(2 * r),  # (4.3.12)
+                     L3 << kappa * np.eye(r), J3 << kappa * np.eye(r)]
+        variables = dict(R=R, S=S, L3=L3 if r else None, J3=J3 if r else None, kappa=kappa,
+                         gamma=g_perf if gamma_is_variable else None)
+        return variables, cons
+
+    def solve(self, gamma, minimize_kappa):
+        """Solve at fixed gamma; returns (feasible, values dict, status).
+
+        ``minimize_kappa=False``: plain feasibility of (4.3.9)-(4.3.12)
+        (bisection).  ``True``: the solution used for the reconstruction -- the
+        smallest bound ``kappa`` on ``R, S, L3, J3`` with the coupling LMIs
+        tightened to ``[[R, beta I], [beta I, S]] >= 0`` (``beta =
+        coupling_beta``), which keeps ``I - R S`` and ``L3 - J3^-1`` away from
+        singularity (``R S >= beta^2``, ``L3 J3 >= beta^2``).  If that problem
+        fails numerically, the feasible point is returned.
+        """
+        v, cons = self.build(gamma)
+        prob = cp.Problem(cp.Minimize(0), cons)
+        status = _solve(prob, self.opt.solver)
+        if status not in ("optimal", "optimal_inaccurate"):
+            return False, None, status
+        vals = self._values(v)
+        ok, worst = self.check(vals, gamma)
+        if not ok:
+            return False, vals, f"{status} but relative residual {worst:.2e} > 0"
+        if not minimize_kappa:
+            return True, vals, status
+        v_k, cons_k = self.build(gamma, beta=self.opt.coupling_beta)
+        prob_k = cp.Problem(cp.Minimize(v_k["kappa"]), cons_k)
+        status_k = _solve(prob_k, self.opt.solver)
+        if status_k in ("optimal", "optimal_inaccurate") and v_k["kappa"].value is not None:
+            vals_k = self._values(v_k)
+            if self.check(vals_k, gamma)[0]:
+                vals = vals_k
+        vals["kappa_status"] = status_k
+        if self.opt.kappa_relax is None:
+            return True, vals, status
+        # Largest margin t of (4.3.9), (4.3.10) under kappa <= kappa_relax kappa*: the
+        # directions of the outer factors where gamma does not enter (e.g. x with C2 x = 0
+        # in (4.3.10)) otherwise keep only the tiny lmi_margin, and so does the Omega LMI.
+        t = cp.Variable(name="t")
+        v_t, cons_t = self.build(gamma, beta=self.opt.coupling_beta, margin=t)
+        cons_t.append(v_t["kappa"] <= self.opt.kappa_relax * vals["kappa"])
+        prob_t = cp.Problem(cp.Maximize(t), cons_t)
+        status_t = _solve(prob_t, self.opt.solver)
+        if status_t in ("optimal", "optimal_inaccurate") and t.value is not None and t.value > 0:
+            vals_t = self._values(v_t)
+            if self.check(vals_t, gamma)[0]:
+                vals_t.update(kappa_status=status_k, lmi_margin=float(t.value), kappa_star=vals["kappa"])
+                return True, vals_t, status_t
+        vals["margin_status"] = f"{status_t}, t = {t.value}"
+        return True, vals, status
+
+    def _values(self, v):
+        r = self.p["r"]
+        vals = {k: (None if x is None else np.asarray(x.value, float)) for k, x in v.items()
+                if k in ("R", "S", "L3", "J3")}
+        vals["R"] = 0.5 * (vals["R"] + vals["R"].T)
+        vals["S"] = 0.5 * (vals["S"] + vals["S"].T)
+        if r:
+            vals["L3"] = 0.5 * (vals["L3"] + vals["L3"].T)
+            vals["J3"] = 0.5 * (vals["J3"] + vals["J3"].T)
+        else:
+            vals["L3"] = vals["J3"] = np.zeros((0, 0))
+        vals["kappa"] = float(v["kappa"].value)
+        if v.get("gamma") is not None:
+            vals["gamma"] = float(v["gamma"].value)
+        return vals
+
+    def check(self, vals, gamma):
+        """Independent numpy check of the LMIs at a solution; returns (ok, worst eigenvalue)."""
+        p, r, m1, p1 = self.p, self.p["r"], self.p["m1"], self.p["p1"]
+        A, R, S, L3, J3 = p["A"], vals["R"], vals["S"], vals["L3"], vals["J3"]
+        n = A.shape[0]
+        g_th = 1.0 if self.opt.scaling_form == "unit" else gamma
+        Jin = sla.block_diag(J3, np.eye(m1))
+        Lout = sla.block_diag(L3, np.eye(p1))
+        Gout = lambda Y, q: sla.block_diag(g_th * Y, gamma * np.eye(q))
+        lmi_R = np.block([[A @ R + R @ A.T, R @ self.C1h.T, self.B1h @ Jin],
+                          [self.C1h @ R, -Gout(J3, p1), self.D11h @ Jin],
+                          [Jin @ self.B1h.T, Jin @ self.D11h.T, -Gout(J3, m1)]])
+        lmi_S = np.block([[A.T @ S + S @ A, S @ self.B1h, self.C1h.T @ Lout],
+                          [self.B1h.T @ S, -Gout(L3, m1), self.D11h.T @ Lout],
+                          [Lout @ self.C1h, Lout @ self.D11h, -Gout(L3, p1)]])
+        eR = np.linalg.eigvalsh(_sym_np(self.NR.T @ lmi_R @ self.NR)).max()
+        eS = np.linalg.eigvalsh(_sym_np(self.NS.T @ lmi_S @ self.NS)).max()
+        eC = -np.linalg.eigvalsh(np.block([[R, np.eye(n)], [np.eye(n), S]])).min()
+        eL = -np.linalg.eigvalsh(np.block([[L3, np.eye(r)], [np.eye(r), J3]])).min() if r else -1.0
+        # Relative residuals: eigenvalue / (1 + kappa); solver round-off is relative.
+        scale = 1.0 + vals["kappa"]
+        worst = max(eR, eS, eC, eL) / scale
+        ok = worst <= self.opt.feasibility_rtol
+        return bool(ok), float(worst)
+
+
+def _sym_np(M):
+    return 0.5 * (M + M.T)
+
+
+def _balancing_transform(P_c, P_o):
+    """``T`` with ``T P_c T^T = T^-T P_o T^-1 = Sigma`` (diagonal), as in balanced realization.
+
+    ``P_c = Lc Lc^T`` (Cholesky), ``Lc^T P_o Lc = U Sigma^2 U^T``,
+    ``T = Sigma^1/2 U^T Lc^-1``.  Hand-written: scipy/python-control only balance
+    Gramians of a given system, not two arbitrary positive definite matrices.
+    """
+    Lc = np.linalg.cholesky(_sym_np(P_c))
+    w, U = np.linalg.eigh(_sym_np(Lc.T @ P_o @ Lc))
+    sigma = np.sqrt(np.maximum(w, 1e-300))
+    T = (np.sqrt(sigma)[:, None] * U.T) @ np.linalg.inv(Lc)
+    return T
+
+
+def _rebalanced_plant(P, block_sizes, vals):
+    """Plant in coordinates where ``(R, S)`` and each ``(J3_i, L3_i)`` are balanced.
+
+    States: ``x~ = T x`` (``R -> T R T^T``, ``S -> T^-T S T^-1``).  Theta
+    channels: ``w~ = D w``, ``z~ = D z`` with ``D = blockdiag(D_i)``, ``D_i`` acting
+    inside the repeated block of ``theta_i`` (so ``D Theta = Theta D`` and
+    ``F_u(P~, Theta) = F_u(P, Theta)``); ``J3 -> D J3 D^T``, ``L3 -> D^-T L3 D^-1``.
+    """
+    A, B, C, Dm = _abcd(P)
+    T = _balancing_transform(vals["R"], vals["S"])
+    Ti = np.linalg.inv(T)
+    r = int(sum(block_sizes))
+    Dch = np.eye(r)
+    k = 0
+    for ri in block_sizes:
+        sl = slice(k, k + ri)
+        Dch[sl, sl] = _balancing_transform(vals["J3"][sl, sl], vals["L3"][sl, sl])
+        k += ri
+    m, p = B.shape[1], C.shape[0]
+    Lin = sla.block_diag(np.linalg.inv(Dch), np.eye(m - r))   # inputs:  w = D^-1 w~
+    Lout = sla.block_diag(Dch, np.eye(p - r))                 # outputs: z~ = D z
+    return control.ss(T @ A @ Ti, T @ B @ Lin, Lout @ C @ Ti, Lout @ Dm @ Lin)
+
+
+# --------------------------------------------------------------------------------------
+# Step 2: controller reconstruction (section 4.3.1)
+# --------------------------------------------------------------------------------------
+def _reconstruct(parts, block_sizes, vals, gamma, options: LFTSynthesisOptions, info):
+    p = parts
+    n, r, m1, m2, p1, p2 = p["n"], p["r"], p["m1"], p["m2"], p["p1"], p["p2"]
+    A = p["A"]
+    R, S, L3, J3 = vals["R"], vals["S"], vals["L3"], vals["J3"]
+    # M N^T = I - R S by SVD, symmetric split M = U Sigma^1/2, N = V Sigma^1/2.
+    U, sig, Vt = np.linalg.svd(np.eye(n) - R @ S)
+    k = n                                   # full order: rank(I - RS) = n generically
+    info["I_minus_RS_singular_values"] = sig.tolist()
+    root = np.sqrt(sig)
+    M = U * root
+    N = Vt.T * root
+    # (4.3.17): X_cl [[I, R], [0, M^T]] = [[S, I], [N^T, 0]]
+    lhs = np.block([[np.eye(n), R], [np.zeros((k, n)), M.T]])
+    rhs = np.block([[S, np.eye(n)], [N.T, np.zeros((k, n))]])
+    X_cl = np.linalg.solve(lhs.T, rhs.T).T
+    X_cl = _sym_np(X_cl)
+    x_eigs = np.linalg.eigvalsh(X_cl)
+    info["X_cl_eig_range"] = [float(x_eigs.min()), float(x_eigs.max())]
+    if x_eigs.min() <= 0:
+        raise SolverError(f"reconstruction: X_cl of (4.3.17) is not positive definite (eigenvalues "
+                          f"{x_eigs.min():.3g} .. {x_eigs.max():.3g}); try a larger gamma_backoff or "
+                          "bound_variables=True")
+    # (4.3.18)-(4.3.19) with L2 = I, L1 = (L3 - J3^-1)^-1 (both commute with Theta).
+    if r:
+        gap = L3 - np.linalg.inv(J3)
+        gap = _sym_np(gap)
+        g_eigs = np.linalg.eigvalsh(gap)
+        if g_eigs.min() <= 0:
+            raise SolverError(f"reconstruction: L3 - J3^-1 is not positive definite (min eig "
+                              f"{g_eigs.min():.3g}); increase coupling_margin")
+        L1 = _sym_np(np.linalg.inv(gap))
+        L2 = np.eye(r)
+        L = np.block([[L1, L2], [L2.T, L3]])
+        L_inv = _sym_np(np.linalg.inv(L))
+    else:
+        L = L_inv = np.zeros((0, 0))
+    g_th = 1.0 if options.scaling_form == "unit" else gamma
+    Lam_in = sla.block_diag(g_th * L, gamma * np.eye(m1))        # gamma * cal L   (4.3.20)
+    Lam_out = sla.block_diag(g_th * L_inv, gamma * np.eye(p1))   # gamma * cal J
+    # Shorthands (4.3.16); closed-loop inputs [w_K_theta, w_theta, w], outputs [z_K_theta, z_theta, z].
+    Z = np.zeros
+    A0 = sla.block_diag(A, Z((k, k)))
+    B0 = np.block([[Z((n, r)), p["B_th"], p["B1"]], [Z((k, r)), Z((k, r)), Z((k, m1))]])
+    Bcal = np.block([[Z((n, k)), p["B2"], Z((n, r))], [np.eye(k), Z((k, m2)), Z((k, r))]])
+    C0 = np.block([[Z((r, n)), Z((r, k))], [p["C_th"], Z((r, k))], [p["C1"], Z((p1, k))]])
+    D11cal = np.block([[Z((r, r)), Z((r, r)), Z((r, m1))],
+                       [Z((r, r)), p["D_thth"], p["D_th1"]],
+                       [Z((p1, r)), p["D_1th"], p["D11"]]])
+    D12cal = np.block([[Z((r, k)), Z((r, m2)), np.eye(r)],
+                       [Z((r, k)), p["D_th2"], Z((r, r))],
+                       [Z((p1, k)), p["D12"], Z((p1, r))]])
+    Ccal = np.block([[Z((k, n)), np.eye(k)], [p["C2"], Z((p2, k))], [Z((r, n)), Z((r, k))]])
+    D21cal = np.block([[Z((k, r)), Z((k, r)), Z((k, m1))],
+                       [Z((p2, r)), p["D_2th"], p["D21"]],
+                       [np.eye(r), Z((r, r)), Z((r, m1))]])
+    if p["D22"].size and np.any(p["D22"]):
+        raise ConfigError("lft_gain_scheduled_hinf: D22 must be zero (loop-shift it first)")
+    # Congruence T = diag(X^-1/2, I, I): X -> I, A0 -> X^1/2 A0 X^-1/2, ...
+    if options.omega_congruence:
+        w, V = np.linalg.eigh(X_cl)
+        Xh = (V * np.sqrt(w)) @ V.T
+        Xmh = (V / np.sqrt(w)) @ V.T
+    else:
+        Xh = X_cl
+        Xmh = np.eye(n + k)
+        # without congruence: Psi uses X_cl directly (T = I)
+    if options.omega_congruence:
+        At = Xh @ A0 @ Xmh
+        Psi = np.block([[At.T + At, Xh @ B0, Xmh @ C0.T],
+                        [B0.T @ Xh, -Lam_in, D11cal.T],
+                        [C0 @ Xmh, D11cal, -Lam_out]])
+        Pbar = np.hstack([Bcal.T @ Xh, Z((Bcal.shape[1], Lam_in.shape[0])), D12cal.T])
+        Qbar = np.hstack([Ccal @ Xmh, D21cal, Z((Ccal.shape[0], Lam_out.shape[0]))])
+    else:
+        Psi = np.block([[A0.T @ X_cl + X_cl @ A0, X_cl @ B0, C0.T],
+                        [B0.T @ X_cl, -Lam_in, D11cal.T],
+                        [C0, D11cal, -Lam_out]])                                # (4.3.22)
+        Pbar = np.hstack([Bcal.T @ X_cl, Z((Bcal.shape[1], Lam_in.shape[0])), D12cal.T])  # (4.3.23)
+        Qbar = np.hstack([Ccal, D21cal, Z((Ccal.shape[0], Lam_out.shape[0]))])
+    Psi = _sym_np(Psi)
+    # Projection-lemma diagnostics: both projections must be negative definite.
+    WP = sla.null_space(Pbar)
+    WQ = sla.null_space(Qbar)
+    info["projection_max_eig"] = [float(np.linalg.eigvalsh(_sym_np(WP.T @ Psi @ WP)).max()),
+                                  float(np.linalg.eigvalsh(_sym_np(WQ.T @ Psi @ WQ)).max())]
+    dim = Psi.shape[0]
+    Omega = cp.Variable((k + m2 + r, k + p2 + r), name="Omega")
+    t = cp.Variable(name="t")
+    F = Psi + Pbar.T @ Omega @ Qbar + Qbar.T @ Omega.T @ Pbar        # (4.3.21)
+    norm_bound = cp.sigma_max(Omega) <= options.omega_norm_bound
+    prob = cp.Problem(cp.Minimize(t), [_sym(F) << t * np.eye(dim), norm_bound])
+    status = _solve(prob, options.solver)
+    if status not in ("optimal", "optimal_inaccurate") or t.value is None:
+        raise SolverError(f"reconstruction: Omega LMI (4.3.21) solver status {status}")
+    t_best = float(t.value)
+    if Omega.value is not None:
+        F_best = _sym_np(Psi + Pbar.T @ Omega.value @ Qbar + Qbar.T @ Omega.value.T @ Pbar)
+        w_F, V_F = np.linalg.eigh(F_best)
+        info["omega_worst_direction"] = V_F[:, -1].tolist()
+        info["omega_block_sizes"] = [n + k, Lam_in.shape[0], Lam_out.shape[0]]
+    info["omega_best_margin"] = t_best
+    if t_best >= 0:
+        raise SolverError(f"reconstruction: the Omega LMI (4.3.21) is infeasible numerically "
+                          f"(best largest eigenvalue {t_best:.3g} >= 0); try a larger gamma_backoff, "
+                          "omega_congruence=True or a frequency_scale")
+    rho = cp.Variable(name="rho")
+    target = options.omega_margin_fraction * t_best
+    prob2 = cp.Problem(cp.Minimize(rho), [_sym(F) << target * np.eye(dim), cp.sigma_max(Omega) <= rho])
+    status2 = _solve(prob2, options.solver)
+    Om = Omega.value
+    if status2 not in ("optimal", "optimal_inaccurate") or Om is None:
+        # fall back on the best-margin solution
+        prob.solve(solver=options.solver)
+        Om = Omega.value
+    Om = np.asarray(Om, float)
+    F_val = Psi + Pbar.T @ Om @ Qbar + Qbar.T @ Om.T @ Pbar
+    info["omega_lmi_max_eig"] = float(np.linalg.eigvalsh(_sym_np(F_val)).max())
+    info["omega_norm"] = float(np.linalg.norm(Om, 2))
+    if info["omega_lmi_max_eig"] >= 0:
+        raise SolverError(f"reconstruction: Omega violates (4.3.21) (largest eigenvalue "
+                          f"{info['omega_lmi_max_eig']:.3g}); solver inaccurate")
+    # Omega = [[A_K, B_K1, B_Ktheta], [C_K1, D_K11, D_K1theta], [C_Ktheta, D_Ktheta1, D_Kthetatheta]]
+    AK, BK = Om[:k, :k], Om[:k, k:]
+    CK, DK = Om[k:, :k], Om[k:, k:]
+    return AK, BK, CK, DK, k
+
+
+# --------------------------------------------------------------------------------------
+# Step 3: verification
+# --------------------------------------------------------------------------------------
+def verify_gain_scheduled(P, K, block_sizes, nmeas, ncon, gamma, n_random=200, seed=0, rtol=1e-6,
+                          crosscheck="corners", box_corners=None):
+    """Frozen-parameter verification of a gain-scheduled controller.
+
+    For every corner of ``[-1, 1]^K`` and ``n_random`` uniform random points
+    (``numpy.random.default_rng(seed)``), the closed loop
+    ``F_l(F_u(P, Theta), F_l(K, Theta))`` must be internally stable with
+    H-infinity norm at most ``gamma (1 + rtol)``
+    (:func:`lmicontrol.analysis.verify.verify_controller`).
+
+    Returns
+    -------
+    dict
+        ``worst_norm``, ``worst_theta``, ``points``, ``norms`` (array).
+
+    Raises
+    ------
+    VerificationError
+        At the first failing Theta, naming it.
+    """
+    from ..analysis.verify import verify_controller
+
+    nK = len(block_sizes)
+    r = int(sum(block_sizes))
+    grids = np.meshgrid(*([[-1.0, 1.0]] * nK), indexing="ij")
+    corners = np.stack([g.ravel() for g in grids], axis=1) if nK else np.zeros((1, 0))
+    rng = np.random.default_rng(seed)
+    random_pts = rng.uniform(-1.0, 1.0, size=(n_random if nK else 0, nK))
+    points = np.vstack([corners, random_pts])
+    norms = np.empty(len(points))
+    for i, theta in enumerate(points):
+        Theta = theta_matrix(theta, block_sizes)
+        Pf = upper_lft(P, Theta, r)
+        Kf = lower_lft(K, Theta, r)
+        check = crosscheck == "all" or (crosscheck == "corners" and i < len(corners))
+        try:
+            res = verify_controller(Pf, Kf, nmeas, ncon, gamma, rtol=rtol, crosscheck=check)
+        except VerificationError as exc:
+            raise VerificationError(f"gain-scheduled controller fails at frozen theta = "
+                                    f"{np.round(theta, 4).tolist()}: {exc}") from exc
+        norms[i] = res["verified_norm"]
+    iw = int(np.argmax(norms))
+    return dict(worst_norm=float(norms[iw]), worst_theta=points[iw].tolist(), points=len(points),
+                norms=norms, n_corners=len(corners))
+
+
+# --------------------------------------------------------------------------------------
+# Main entry point
+# --------------------------------------------------------------------------------------
+def lft_gain_scheduled_hinf(P, block_sizes, nmeas: int, ncon: int, gamma: float | None = None,
+                            options: LFTSynthesisOptions | None = None, **option_overrides
+                            ) -> LFTGainScheduledResult:
+    """LFT gain-scheduled H-infinity controller (Apkarian-Gahinet; section 4.3).
+
+    Parameters
+    ----------
+    P : control.StateSpace
+        LTI part of the LFT plant (4.3.8): inputs ``[w_theta (r), w (m1), u (m2)]``,
+        outputs ``[z_theta (r), z (p1), y (p2)]``, ``D22 = 0``.  The parameters
+        must be normalized to ``|theta_i| <= 1`` (see :mod:`lmicontrol.lft`).
+    block_sizes : sequence of int
+        ``[r_1, ..., r_K]`` of Theta (4.3.2); ``[]`` for an LTI problem.
+    nmeas, ncon : int
+        ``p2`` and ``m2``.
+    gamma : float, optional
+        Prescribed performance level.  If given, the LMIs are solved at this
+        gamma (no bisection) and an infeasible gamma raises
+        :class:`InfeasibleError`; if None, gamma is minimized and the controller
+        built at ``gamma_backoff * gamma_lmi``.
+    options : LFTSynthesisOptions, optional
+    **option_overrides
+        Fields of :class:`LFTSynthesisOptions` (e.g. ``frequency_scale=100``).
+
+    Returns
+    -------
+    LFTGainScheduledResult
+
+    Raises
+    ------
+    InfeasibleError
+        The LMIs (4.3.9)-(4.3.12) are infeasible at the requested gamma (or at
+        ``gamma_max``).
+    SolverError
+        The solver failed or the reconstruction is numerically impossible.
+    VerificationError
+        The controller fails the frozen-parameter verification.
+    """
+    t_start = time.perf_counter()
+    opt = options or LFTSynthesisOptions()
+    if option_overrides:
+        opt = LFTSynthesisOptions(**{**asdict(opt), **option_overrides})
+    block_sizes = [int(b) for b in block_sizes]
+    if any(b < 1 for b in block_sizes):
+        raise ConfigError("block_sizes must be positive integers")
+    P = control.ss(P)
+    parts0 = partition_lft_plant(P, block_sizes, nmeas, ncon)
+    # Time scaling s -> s / omega_s: A/omega, B and C by 1/sqrt(omega) (same H-inf norms).
+    omega_s = _frequency_scale(parts0["A"], opt.frequency_scale)
+    A, B, C, D = _abcd(P)
+    Ps = control.ss(A / omega_s, B / np.sqrt(omega_s), C / np.sqrt(omega_s), D)
+    parts = partition_lft_plant(Ps, block_sizes, nmeas, ncon)
+    lmis = _CharacterizationLMIs(parts, block_sizes, opt)
+    info = dict(scaling_form=opt.scaling_form, frequency_scale=omega_s, solver=opt.solver,
+                options=asdict(opt), bisection=[])
+
+    t0 = time.perf_counter()
+    if gamma is not None:
+        gamma = float(gamma)
+        ok, vals, status = lmis.solve(gamma, minimize_kappa=False)
+        if not ok:
+            raise InfeasibleError(
+                f"LFT gain scheduling: the LMIs (4.3.9)-(4.3.12) are infeasible at gamma = {gamma:.6g} "
+                f"(solver {opt.solver}: {status}); increase gamma or call with gamma=None to "
+                "compute the optimal level")
+        gamma_lmi = gamma_used = gamma
+    else:
+        gamma_lmi = _minimize_gamma(lmis, opt, info)
+        gamma_used = opt.gamma_backoff * gamma_lmi
+    info["time_lmi"] = time.perf_counter() - t0
+
+    # Well-conditioned (R, S, L3, J3) at gamma_rs < gamma_used, in rebalanced coordinates.
+    # Solving the characterization LMIs strictly below the level used in Psi (4.3.22)
+    # gives the Omega LMI (4.3.21) a margin proportional to gamma_used - gamma_rs.
+    t0 = time.perf_counter()
+    gamma_rs = gamma_used / opt.gamma_backoff ** opt.reconstruction_split
+    if gamma is not None:
+        ok, _, _ = lmis.solve(gamma_rs, minimize_kappa=False)
+        if not ok:
+            gamma_rs = gamma_used
+    info["gamma_rs"] = gamma_rs
+    info["rebalance_kappa"] = []
+    for _ in range(opt.rebalance_iterations):
+        ok, vals, status = lmis.solve(gamma_rs, minimize_kappa=True)
+        if not ok:
+            break
+        info["rebalance_kappa"].append(vals["kappa"])
+        Ps = _rebalanced_plant(Ps, block_sizes, vals)
+        parts = partition_lft_plant(Ps, block_sizes, nmeas, ncon)
+        lmis = _CharacterizationLMIs(parts, block_sizes, opt)
+    ok, vals, status = lmis.solve(gamma_rs, minimize_kappa=opt.bound_variables)
+    if not ok:
+        raise SolverError(f"LFT gain scheduling: LMIs not solved at gamma {gamma_rs:.6g} "
+                          f"(optimum {gamma_lmi:.6g}): {status}")
+    info["kappa"] = vals["kappa"]
+    info["kappa_status"] = vals.get("kappa_status")
+    info["lmi_margin"] = vals.get("lmi_margin")
+    info["margin_status"] = vals.get("margin_status")
+    info["eig_R"] = [float(e) for e in np.linalg.eigvalsh(vals["R"])[[0, -1]]]
+    info["eig_S"] = [float(e) for e in np.linalg.eigvalsh(vals["S"])[[0, -1]]]
+    info["L3"] = vals["L3"].tolist()
+    info["J3"] = vals["J3"].tolist()
+    try:
+        AK, BK, CK, DK, k = _reconstruct(parts, block_sizes, vals, gamma_used, opt, info)
+    except SolverError as exc:
+        exc.info = info          # diagnostics for the caller
+        raise
+    # Undo the time scaling: K(s) = K_scaled(s / omega_s).
+    AK, BK, CK = AK * omega_s, BK * np.sqrt(omega_s), CK * np.sqrt(omega_s)
+    r = int(sum(block_sizes))
+    in_names = [f"y[{i}]" for i in range(nmeas)] + [f"w_K_theta[{i}]" for i in range(r)]
+    out_names = [f"u[{i}]" for i in range(ncon)] + [f"z_K_theta[{i}]" for i in range(r)]
+    K = control.ss(AK, BK, CK, DK, inputs=in_names, outputs=out_names)
+    info["time_reconstruction"] = time.perf_counter() - t0
+
+    t0 = time.perf_counter()
+    ver = verify_gain_scheduled(P, K, block_sizes, nmeas, ncon, gamma_used, n_random=opt.n_random,
+                                seed=opt.seed, rtol=opt.verify_rtol, crosscheck=opt.verify_crosscheck)
+    info["time_verification"] = time.perf_counter() - t0
+    info["worst_theta"] = ver["worst_theta"]
+    info["certified_theta_radius"] = 1.0 if opt.scaling_form == "unit" else 1.0 / gamma_used
+    info["time_total"] = time.perf_counter() - t_start
+    return LFTGainScheduledResult(controller=K, gamma=gamma_used, gamma_lmi=gamma_lmi, order=k,
+                                  block_sizes=block_sizes, frozen_worst_norm=ver["worst_norm"],
+                                  frozen_points=ver["points"], info=info)
+
+
+def _minimize_gamma(lmis: _CharacterizationLMIs, opt: LFTSynthesisOptions, info) -> float:
+    """Optimal gamma of (4.3.9)-(4.3.12): bisection (thesis form) or one SDP (unit form)."""
+    if opt.scaling_form == "unit":
+        v, cons = lmis.build(None, gamma_is_variable=True)
+        prob = cp.Problem(cp.Minimize(v["gamma"]), cons)
+        status = _solve(prob, opt.solver)
+        if status not in ("optimal", "optimal_inaccurate"):
+            raise InfeasibleError(f"LFT gain scheduling: gamma minimization failed ({status}); the "
+                                  "plant may not be stabilizable by a gain-scheduled controller")
+        g = float(v["gamma"].value)
+        # Confirm with the fixed-gamma problem (strictness margins included); step up if needed.
+        for _ in range(20):
+            ok, _, status = lmis.solve(g, minimize_kappa=False)
+            info["bisection"].append((g, ok))
+            if ok:
+                return g
+            g *= 1 + opt.bisection_rtol
+        raise SolverError(f"LFT gain scheduling: SDP optimum {v['gamma'].value:.6g} not confirmed")
+    hi = opt.gamma_upper
+    lo = 0.0
+    while True:
+        ok, _, status = lmis.solve(hi, minimize_kappa=False)
+        info["bisection"].append((hi, ok))
+        if ok:
+            break
+        lo = hi
+        hi *= 2.0
+        if hi > opt.gamma_max:
+            raise InfeasibleError(f"LFT gain scheduling: LMIs (4.3.9)-(4.3.12) infeasible up to "
+                                  f"gamma = {opt.gamma_max:g} ({status}); the plant may not admit "
+                                  "a gain-scheduled controller for this parameter box")
+    while hi - lo > opt.bisection_rtol * hi:
+        mid = 0.5 * (lo + hi)
+        ok, _, status = lmis.solve(mid, minimize_kappa=False)
+        info["bisection"].append((mid, ok))
+        if ok:
+            hi = mid
+        else:
+            lo = mid
+    return hi
