@@ -97,6 +97,10 @@ class LFTSynthesisOptions:
         Omega LMI at ``gamma``; the gap is the strictness margin of (4.3.21)
         (0: none, the Omega LMI is then only feasible up to round-off).  With a
         prescribed gamma, ``gamma_rs`` falls back on gamma if infeasible.
+    centering : {"kappa", "trace"}
+        Objective of the well-conditioned solve: the bound ``kappa`` or
+        ``trace(R) + trace(S)`` (with ``kappa <= trace_kappa_bound``).
+    trace_kappa_bound : float
     kappa_relax : float or None
         After the smallest ``kappa*``, the margin ``t`` of (4.3.9), (4.3.10)
         (``<= -t I``) is maximized under ``kappa <= kappa_relax kappa*``
@@ -119,6 +123,14 @@ class LFTSynthesisOptions:
     coupling_margin : float
         ``[[R, I], [I, S]] >= coupling_margin I`` and the same for ``(L3, J3)``;
         the latter must be strictly positive definite for ``L1`` to exist.
+    reconstruction : {"congruence", "x_cl"}
+        ``"x_cl"``: the thesis route of section 4.3.1 -- ``X_cl`` from (4.3.17)
+        and the LMI (4.3.21)-(4.3.23) in ``Omega``.  ``"congruence"`` (default):
+        the same bounded-real LMI after the congruence with
+        ``[[R, I], [M^T, 0]]``, affine in transformed controller data and free of
+        ``X_cl`` (whose condition number grows like ``||R|| ||S||``); see
+        :func:`_reconstruct_congruence`.  Measured on the missile: the ``x_cl``
+        route fails there (the Omega LMI margin is 1e-11 of ``||Psi||``).
     omega_congruence : bool
         Solve the Omega LMI after the congruence with ``X_cl^-1/2``.
     omega_margin_fraction : float
@@ -149,10 +161,13 @@ class LFTSynthesisOptions:
     lmi_margin: float = 1e-7
     coupling_margin: float = 1e-7
     reconstruction_split: float = 0.5
+    centering: str = "kappa"
+    trace_kappa_bound: float = 1e6
     kappa_relax: float | None = 10.0
     coupling_beta: float = 1.05
     rebalance_iterations: int = 1
     feasibility_rtol: float = 1e-8
+    reconstruction: str = "congruence"
     omega_congruence: bool = True
     omega_margin_fraction: float = 0.5
     omega_norm_bound: float = 1e6
@@ -409,7 +424,12 @@ class _CharacterizationLMIs:
         if not minimize_kappa:
             return True, vals, status
         v_k, cons_k = self.build(gamma, beta=self.opt.coupling_beta)
-        prob_k = cp.Problem(cp.Minimize(v_k["kappa"]), cons_k)
+        if self.opt.centering == "trace":
+            cons_k.append(v_k["kappa"] <= self.opt.trace_kappa_bound)
+            objective = cp.trace(v_k["R"]) + cp.trace(v_k["S"])
+        else:
+            objective = v_k["kappa"]
+        prob_k = cp.Problem(cp.Minimize(objective), cons_k)
         status_k = _solve(prob_k, self.opt.solver)
         if status_k in ("optimal", "optimal_inaccurate") and v_k["kappa"].value is not None:
             vals_k = self._values(v_k)
@@ -423,7 +443,12 @@ class _CharacterizationLMIs:
         # in (4.3.10)) otherwise keep only the tiny lmi_margin, and so does the Omega LMI.
         t = cp.Variable(name="t")
         v_t, cons_t = self.build(gamma, beta=self.opt.coupling_beta, margin=t)
-        cons_t.append(v_t["kappa"] <= self.opt.kappa_relax * vals["kappa"])
+        if self.opt.centering == "trace":
+            trace_star = float(np.trace(vals["R"]) + np.trace(vals["S"]))
+            cons_t += [cp.trace(v_t["R"]) + cp.trace(v_t["S"]) <= self.opt.kappa_relax * trace_star,
+                       v_t["kappa"] <= self.opt.trace_kappa_bound]
+        else:
+            cons_t.append(v_t["kappa"] <= self.opt.kappa_relax * vals["kappa"])
         prob_t = cp.Problem(cp.Maximize(t), cons_t)
         status_t = _solve(prob_t, self.opt.solver)
         if status_t in ("optimal", "optimal_inaccurate") and t.value is not None and t.value > 0:
@@ -521,7 +546,182 @@ def _rebalanced_plant(P, block_sizes, vals):
 # --------------------------------------------------------------------------------------
 # Step 2: controller reconstruction (section 4.3.1)
 # --------------------------------------------------------------------------------------
+def _scaling_L(L3, J3, r):
+    """``L = [[L1, L2], [L2^T, L3]]`` of (4.3.18)-(4.3.19) with ``L2 = I``, ``L1 = (L3 - J3^-1)^-1``.
+
+    Both blocks commute with Theta (``L3, J3`` in ``L_Delta``, which is closed under
+    inversion), ``L > 0`` and ``(L^-1)_22 = J3``.
+    """
+    if not r:
+        return np.zeros((0, 0)), np.zeros((0, 0))
+    gap = _sym_np(L3 - np.linalg.inv(J3))
+    g_eigs = np.linalg.eigvalsh(gap)
+    if g_eigs.min() <= 0:
+        raise SolverError(f"reconstruction: L3 - J3^-1 is not positive definite (min eig "
+                          f"{g_eigs.min():.3g}); increase coupling_beta")
+    L1 = _sym_np(np.linalg.inv(gap))
+    L = np.block([[L1, np.eye(r)], [np.eye(r), L3]])
+    return L, _sym_np(np.linalg.inv(L))
+
+
+def _sqrtm_pd(M):
+    w, V = np.linalg.eigh(_sym_np(M))
+    return (V * np.sqrt(w)) @ V.T, (V / np.sqrt(w)) @ V.T
+
+
+def explicit_projection_solution(Psi, Gam, Lam, factors=(1.5, 2.0, 5.0, 10.0, 100.0, 1e3)):
+    """Explicit solution of ``Psi + Gam Theta Lam + (Gam Theta Lam)^T < 0`` (projection lemma).
+
+    Skelton, Iwasaki & Grigoriadis (1998, Thm 2.3.12) with ``R = rho I``:
+    ``Theta = -rho Gam^T Phi Lam^T (Lam Phi Lam^T)^-1``, ``Phi = (rho Gam Gam^T - Psi)^-1``,
+    for ``rho`` above its smallest admissible value.  Hand-written (no library
+    implements it).  Returns ``(Theta, largest eigenvalue, rho)``; Theta is None
+    when ``Gam_perp^T Psi Gam_perp`` is not negative definite.
+    """
+    U, sg, _ = np.linalg.svd(Gam, full_matrices=True)
+    rk = int(np.sum(sg > 1e-12 * sg[0]))
+    U1, U2, sg = U[:, :rk], U[:, rk:], sg[:rk]
+    Ph = U.T @ Psi @ U
+    P11, P12, P22 = Ph[:rk, :rk], Ph[:rk, rk:], Ph[rk:, rk:]
+    if U2.shape[1]:
+        if np.linalg.eigvalsh(_sym_np(P22)).max() >= 0:
+            return None, np.inf, None
+        W = P11 + P12 @ np.linalg.solve(-P22, P12.T)
+    else:
+        W = P11
+    W = _sym_np(W / sg[:, None] / sg[None, :])
+    rho_min = max(float(np.linalg.eigvalsh(W).max()), 1e-12 * max(1.0, np.abs(W).max()))
+    best = (None, np.inf, None)
+    for f in factors:
+        rho = f * rho_min
+        try:
+            Phi = _sym_np(np.linalg.inv(rho * Gam @ Gam.T - Psi))
+            Theta = -rho * Gam.T @ Phi @ Lam.T @ np.linalg.inv(Lam @ Phi @ Lam.T)
+        except np.linalg.LinAlgError:
+            continue
+        G = Gam @ Theta @ Lam
+        lmax = float(np.linalg.eigvalsh(_sym_np(Psi + G + G.T)).max())
+        if lmax < best[1]:
+            best = (Theta, lmax, rho)
+    return best
+
+
+def _ruiz_equilibration(M, iterations=30):
+    """Diagonal ``t`` making the rows/columns of ``diag(t) M diag(t)`` of unit max-norm (Ruiz 2001)."""
+    t = np.ones(M.shape[0])
+    for _ in range(iterations):
+        Mt = np.abs(t[:, None] * M * t[None, :])
+        row = np.sqrt(np.maximum(Mt.max(axis=1), 1e-300))
+        t = t / row
+        if np.all(np.abs(row - 1) < 1e-3):
+            break
+    return t
+
+
+def _reconstruct_congruence(parts, block_sizes, vals, gamma, options, info):
+    """Controller from the congruence (change-of-variables) form of the scaled BRL.
+
+    With the scaling ``L`` fixed, the gain-scheduled problem is the LTI
+    H-infinity problem of the augmented plant whose controls are ``[u, z_K_theta]``
+    and measurements ``[y, w_K_theta]`` (the controller's theta channels), with
+    inputs scaled by ``Lambda_in^-1/2`` and outputs by ``Lambda_out^-1/2``
+    (``Lambda_in = diag(g L, gamma I)``, ``Lambda_out = diag(g L^-1, gamma I)``,
+    ``g = gamma`` in the thesis form, 1 in the unit form; (4.3.20)-(4.3.22)).
+    The congruence ``diag([[R, I], [M^T, 0]], I, I)`` of its bounded-real LMI
+    gives an LMI affine in ``Theta^ = [[A^, B^], [C^, D^]]`` (Scherer, Gahinet &
+    Chilali 1997) whose projections are (4.3.9) and (4.3.10); ``X_cl`` is never
+    formed or inverted.  Solved by the explicit projection-lemma formula, with
+    an SDP fallback.
+    """
+    p = parts
+    n, r, m1, m2, p1, p2 = p["n"], p["r"], p["m1"], p["m2"], p["p1"], p["p2"]
+    A = p["A"]
+    R, S, L3, J3 = vals["R"], vals["S"], vals["L3"], vals["J3"]
+    Z = np.zeros
+    L, L_inv = _scaling_L(L3, J3, r)
+    g_th = 1.0 if options.scaling_form == "unit" else gamma
+    Lam_in = sla.block_diag(g_th * L, gamma * np.eye(m1))
+    Lam_out = sla.block_diag(g_th * L_inv, gamma * np.eye(p1))
+    _, Lin_mh = _sqrtm_pd(Lam_in)
+    _, Lout_mh = _sqrtm_pd(Lam_out)
+    # Augmented plant: inputs [w_K_theta, w_theta, w], outputs [z_K_theta, z_theta, z].
+    B1a = np.hstack([Z((n, r)), p["B_th"], p["B1"]]) @ Lin_mh
+    B2a = np.hstack([p["B2"], Z((n, r))])
+    C1a = Lout_mh @ np.vstack([Z((r, n)), p["C_th"], p["C1"]])
+    D11a = Lout_mh @ np.block([[Z((r, r)), Z((r, r)), Z((r, m1))],
+                               [Z((r, r)), p["D_thth"], p["D_th1"]],
+                               [Z((p1, r)), p["D_1th"], p["D11"]]]) @ Lin_mh
+    D12a = Lout_mh @ np.block([[Z((r, m2)), np.eye(r)], [p["D_th2"], Z((r, r))], [p["D12"], Z((p1, r))]])
+    C2a = np.vstack([p["C2"], Z((r, n))])
+    D21a = np.block([[Z((p2, r)), p["D_2th"], p["D21"]], [np.eye(r), Z((r, r)), Z((r, m1))]]) @ Lin_mh
+    ma, pa = B1a.shape[1], C1a.shape[0]
+    mu, py = B2a.shape[1], C2a.shape[0]
+    U, sig, Vt = np.linalg.svd(np.eye(n) - R @ S)
+    info["I_minus_RS_singular_values"] = sig.tolist()
+    root = np.sqrt(sig)
+    M = U * root                          # symmetric split, M N^T = I - R S
+    N = Vt.T * root
+    Psi = _sym_np(np.block([
+        [A @ R + R @ A.T, A, B1a, R @ C1a.T],
+        [A.T, A.T @ S + S @ A, S @ B1a, C1a.T],
+        [B1a.T, B1a.T @ S, -np.eye(ma), D11a.T],
+        [C1a @ R, C1a, D11a, -np.eye(pa)]]))
+    Gam = np.block([[Z((n, n)), B2a], [np.eye(n), Z((n, mu))], [Z((ma, n)), Z((ma, mu))], [Z((pa, n)), D12a]])
+    Lam = np.block([[np.eye(n), Z((n, n)), Z((n, ma)), Z((n, pa))], [Z((py, n)), C2a, D21a, Z((py, pa))]])
+    # Projection margins (must be < 0: they are (4.3.9), (4.3.10) up to congruence).
+    WG = sla.null_space(Gam.T)
+    WL = sla.null_space(Lam)
+    info["projection_max_eig"] = [float(np.linalg.eigvalsh(_sym_np(WG.T @ Psi @ WG)).max()),
+                                  float(np.linalg.eigvalsh(_sym_np(WL.T @ Psi @ WL)).max())]
+    # Diagonal equilibration T Psi T (Ruiz), Gam -> T Gam, Lam -> Lam T: same solutions Theta^.
+    T = _ruiz_equilibration(Psi)
+    Psi_e, Gam_e, Lam_e = _sym_np(T[:, None] * Psi * T[None, :]), T[:, None] * Gam, Lam * T[None, :]
+    Th, lmax_e, rho = explicit_projection_solution(Psi_e, Gam_e, Lam_e)
+    info["explicit_max_eig_equilibrated"] = lmax_e
+    if Th is not None:
+        G = Gam @ Th @ Lam
+        lmax = float(np.linalg.eigvalsh(_sym_np(Psi + G + G.T)).max())
+    else:
+        lmax = np.inf
+    info["theta_method"] = "explicit"
+    if Th is None or not lmax < 0:
+        Thv = cp.Variable((n + mu, n + py), name="Theta_hat")
+        t = cp.Variable(name="t")
+        scale = float(np.linalg.norm(Psi_e, 2))
+        G = Gam_e @ Thv @ Lam_e
+        F = Psi_e / scale + (G + G.T) / scale
+        prob = cp.Problem(cp.Minimize(t), [_sym(F) << t * np.eye(F.shape[0]),
+                                           cp.sigma_max(Thv) <= options.omega_norm_bound * scale])
+        status = _solve(prob, options.solver)
+        if Thv.value is None:
+            raise SolverError(f"reconstruction: congruence-form controller LMI not solved ({status}); "
+                              f"projection margins {info['projection_max_eig']}")
+        Th = np.asarray(Thv.value)
+        G = Gam @ Th @ Lam
+        lmax = float(np.linalg.eigvalsh(_sym_np(Psi + G + G.T)).max())
+        info["theta_method"] = f"SDP ({status})"
+    info["omega_lmi_max_eig"] = lmax
+    if not lmax < 0:
+        raise SolverError(f"reconstruction: the controller LMI (congruence form of (4.3.21)) is not "
+                          f"satisfied (largest eigenvalue {lmax:.3g}; projection margins "
+                          f"{info['projection_max_eig']}); try a larger gamma_backoff")
+    Ah, Bh, Ch, Dh = Th[:n, :n], Th[:n, n:], Th[n:, :n], Th[n:, n:]
+    DK = Dh
+    Minv_T = np.linalg.inv(M.T)
+    Ninv = np.linalg.inv(N)
+    CK = (Ch - DK @ C2a @ R) @ Minv_T
+    BK = Ninv @ (Bh - S @ B2a @ DK)
+    AK = Ninv @ (Ah - N @ BK @ C2a @ R - S @ B2a @ CK @ M.T - S @ (A + B2a @ DK @ C2a) @ R) @ Minv_T
+    return AK, BK, CK, DK, n
+
+
 def _reconstruct(parts, block_sizes, vals, gamma, options: LFTSynthesisOptions, info):
+    if options.reconstruction == "congruence":
+        return _reconstruct_congruence(parts, block_sizes, vals, gamma, options, info)
+    return _reconstruct_xcl(parts, block_sizes, vals, gamma, options, info)
+
+
+def _reconstruct_xcl(parts, block_sizes, vals, gamma, options: LFTSynthesisOptions, info):
     p = parts
     n, r, m1, m2, p1, p2 = p["n"], p["r"], p["m1"], p["m2"], p["p1"], p["p2"]
     A = p["A"]
@@ -608,34 +808,37 @@ def _reconstruct(parts, block_sizes, vals, gamma, options: LFTSynthesisOptions, 
     info["projection_max_eig"] = [float(np.linalg.eigvalsh(_sym_np(WP.T @ Psi @ WP)).max()),
                                   float(np.linalg.eigvalsh(_sym_np(WQ.T @ Psi @ WQ)).max())]
     dim = Psi.shape[0]
-    Omega = cp.Variable((k + m2 + r, k + p2 + r), name="Omega")
+    # Preconditioning (hand-written; cvxpy has none for this structure): with the QR
+    # factorizations Pbar^T = U_P R_P and Qbar^T = U_Q R_Q, (4.3.21) reads
+    # Psi + U_P Omt U_Q^T + U_Q Omt^T U_P^T < 0 in Omt = R_P Omega R_Q^T, whose outer
+    # factors are orthonormal; Psi is normalized to unit norm.
+    U_P, R_P = np.linalg.qr(Pbar.T)
+    U_Q, R_Q = np.linalg.qr(Qbar.T)
+    psi_scale = float(np.linalg.norm(Psi, 2))
+    Psi_n = Psi / psi_scale
+    Omt = cp.Variable((U_P.shape[1], U_Q.shape[1]), name="Omega_tilde")
     t = cp.Variable(name="t")
-    F = Psi + Pbar.T @ Omega @ Qbar + Qbar.T @ Omega.T @ Pbar        # (4.3.21)
-    norm_bound = cp.sigma_max(Omega) <= options.omega_norm_bound
-    prob = cp.Problem(cp.Minimize(t), [_sym(F) << t * np.eye(dim), norm_bound])
+    F = Psi_n + U_P @ Omt @ U_Q.T + U_Q @ Omt.T @ U_P.T                 # (4.3.21), normalized
+    bound = cp.sigma_max(Omt) <= options.omega_norm_bound
+    prob = cp.Problem(cp.Minimize(t), [_sym(F) << t * np.eye(dim), bound])
     status = _solve(prob, options.solver)
     if status not in ("optimal", "optimal_inaccurate") or t.value is None:
         raise SolverError(f"reconstruction: Omega LMI (4.3.21) solver status {status}")
     t_best = float(t.value)
-    if Omega.value is not None:
-        F_best = _sym_np(Psi + Pbar.T @ Omega.value @ Qbar + Qbar.T @ Omega.value.T @ Pbar)
-        w_F, V_F = np.linalg.eigh(F_best)
-        info["omega_worst_direction"] = V_F[:, -1].tolist()
-        info["omega_block_sizes"] = [n + k, Lam_in.shape[0], Lam_out.shape[0]]
-    info["omega_best_margin"] = t_best
+    info["omega_best_margin"] = t_best * psi_scale
+    info["omega_best_margin_relative"] = t_best
     if t_best >= 0:
         raise SolverError(f"reconstruction: the Omega LMI (4.3.21) is infeasible numerically "
-                          f"(best largest eigenvalue {t_best:.3g} >= 0); try a larger gamma_backoff, "
-                          "omega_congruence=True or a frequency_scale")
+                          f"(best largest eigenvalue {t_best:.3g} relative to ||Psi|| >= 0); try a "
+                          "larger gamma_backoff or a frequency_scale")
+    Omt_best = Omt.value
     rho = cp.Variable(name="rho")
     target = options.omega_margin_fraction * t_best
-    prob2 = cp.Problem(cp.Minimize(rho), [_sym(F) << target * np.eye(dim), cp.sigma_max(Omega) <= rho])
+    prob2 = cp.Problem(cp.Minimize(rho), [_sym(F) << target * np.eye(dim), cp.sigma_max(Omt) <= rho])
     status2 = _solve(prob2, options.solver)
-    Om = Omega.value
-    if status2 not in ("optimal", "optimal_inaccurate") or Om is None:
-        # fall back on the best-margin solution
-        prob.solve(solver=options.solver)
-        Om = Omega.value
+    Omt_val = Omt.value if (status2 in ("optimal", "optimal_inaccurate") and Omt.value is not None) \
+        else Omt_best
+    Om = psi_scale * np.linalg.solve(R_P, np.linalg.solve(R_Q, np.asarray(Omt_val).T).T)
     Om = np.asarray(Om, float)
     F_val = Psi + Pbar.T @ Om @ Qbar + Qbar.T @ Om.T @ Pbar
     info["omega_lmi_max_eig"] = float(np.linalg.eigvalsh(_sym_np(F_val)).max())
@@ -788,7 +991,10 @@ def lft_gain_scheduled_hinf(P, block_sizes, nmeas: int, ncon: int, gamma: float 
         if not ok:
             break
         info["rebalance_kappa"].append(vals["kappa"])
-        Ps = _rebalanced_plant(Ps, block_sizes, vals)
+        try:
+            Ps = _rebalanced_plant(Ps, block_sizes, vals)
+        except np.linalg.LinAlgError:       # R or S not numerically positive definite
+            break
         parts = partition_lft_plant(Ps, block_sizes, nmeas, ncon)
         lmis = _CharacterizationLMIs(parts, block_sizes, opt)
     ok, vals, status = lmis.solve(gamma_rs, minimize_kappa=opt.bound_variables)
