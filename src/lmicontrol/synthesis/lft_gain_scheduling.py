@@ -97,6 +97,13 @@ class LFTSynthesisOptions:
         Omega LMI at ``gamma``; the gap is the strictness margin of (4.3.21)
         (0: none, the Omega LMI is then only feasible up to round-off).  With a
         prescribed gamma, ``gamma_rs`` falls back on gamma if infeasible.
+    decay_fraction : float
+        The final ``(R, S, L3, J3)`` solve uses ``A + alpha I`` with ``alpha =
+        decay_fraction * min |Re eig(A)|`` (divided by 4 until feasible, 0 at
+        worst).  The LMIs (4.3.9), (4.3.10) contain directions (e.g. states
+        with ``C2 x = 0``) where gamma does not enter; without the shift their
+        margin, and the controller LMI's, is only the solver round-off -- on the
+        missile, whose weights span 0.2 to 1e4 rad/s, 1e-8 of the LMI norm.
     centering : {"kappa", "trace"}
         Objective of the well-conditioned solve: the bound ``kappa`` or
         ``trace(R) + trace(S)`` (with ``kappa <= trace_kappa_bound``).
@@ -116,8 +123,10 @@ class LFTSynthesisOptions:
         similarity; ``L3 = J3`` by a theta-channel transformation commuting
         with Theta).  Neither changes the problem, only its conditioning.
     feasibility_rtol : float
-        A solver point is accepted when the largest eigenvalue of every LMI
-        (checked in numpy) is below ``feasibility_rtol (1 + kappa)``.
+        A solver point is accepted when (checked in numpy) the strict LMIs
+        (4.3.9), (4.3.10) have negative largest eigenvalue and the couplings
+        (4.3.11), (4.3.12) smallest eigenvalue above ``-feasibility_rtol``
+        times their size.
     lmi_margin : float
         Strictness: every strict LMI is imposed as ``<= -lmi_margin I``.
     coupling_margin : float
@@ -161,6 +170,7 @@ class LFTSynthesisOptions:
     lmi_margin: float = 1e-7
     coupling_margin: float = 1e-7
     reconstruction_split: float = 0.5
+    decay_fraction: float = 0.5
     centering: str = "kappa"
     trace_kappa_bound: float = 1e6
     kappa_relax: float | None = 10.0
@@ -313,8 +323,11 @@ def _frequency_scale(A, option):
 
 
 def _solve(problem, solver):
+    """Solve a cvxpy problem; returns its status (inaccuracy warnings are reported via the status)."""
     try:
-        problem.solve(solver=solver)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", UserWarning)
+            problem.solve(solver=solver)
     except cp.error.SolverError as exc:
         return "solver_error:" + str(exc)[:120]
     return problem.status
@@ -342,6 +355,7 @@ class _CharacterizationLMIs:
         NS0 = sla.null_space(np.hstack([p["C2"], D21h]))
         self.NR = sla.block_diag(NR0, np.eye(r + m1))
         self.NS = sla.block_diag(NS0, np.eye(r + p1))
+        self.decay = 0.0
 
     def build(self, gamma, gamma_is_variable=False, beta=1.0, margin=None):
         """cvxpy variables and constraints at fixed gamma (or gamma a variable, unit form).
@@ -352,7 +366,7 @@ class _CharacterizationLMIs:
         """
         p, opt = self.p, self.opt
         n, r, m1, p1 = p["n"], p["r"], p["m1"], p["p1"]
-        A = p["A"]
+        A = p["A"] + self.decay * np.eye(n)      # decay-rate shift (0 for (4.3.9)-(4.3.12) proper)
         R = cp.Variable((n, n), symmetric=True, name="R")
         S = cp.Variable((n, n), symmetric=True, name="S")
         if r:
@@ -433,7 +447,7 @@ class _CharacterizationLMIs:
         status_k = _solve(prob_k, self.opt.solver)
         if status_k in ("optimal", "optimal_inaccurate") and v_k["kappa"].value is not None:
             vals_k = self._values(v_k)
-            if self.check(vals_k, gamma)[0]:
+            if self.check(vals_k, gamma, strict=True)[0]:
                 vals = vals_k
         vals["kappa_status"] = status_k
         if self.opt.kappa_relax is None:
@@ -453,7 +467,7 @@ class _CharacterizationLMIs:
         status_t = _solve(prob_t, self.opt.solver)
         if status_t in ("optimal", "optimal_inaccurate") and t.value is not None and t.value > 0:
             vals_t = self._values(v_t)
-            if self.check(vals_t, gamma)[0]:
+            if self.check(vals_t, gamma, strict=True)[0]:
                 vals_t.update(kappa_status=status_k, lmi_margin=float(t.value), kappa_star=vals["kappa"])
                 return True, vals_t, status_t
         vals["margin_status"] = f"{status_t}, t = {t.value}"
@@ -475,8 +489,13 @@ class _CharacterizationLMIs:
             vals["gamma"] = float(v["gamma"].value)
         return vals
 
-    def check(self, vals, gamma):
-        """Independent numpy check of the LMIs at a solution; returns (ok, worst eigenvalue)."""
+    def check(self, vals, gamma, strict=False):
+        """Independent numpy check of the LMIs at a solution; returns (ok, worst eigenvalue).
+
+        ``strict``: also require ``R S - I`` and ``L3 J3 - I`` nonsingular, i.e. the
+        coupling LMIs (4.3.11), (4.3.12) strictly positive definite (needed by the
+        reconstruction).
+        """
         p, r, m1, p1 = self.p, self.p["r"], self.p["m1"], self.p["p1"]
         A, R, S, L3, J3 = p["A"], vals["R"], vals["S"], vals["L3"], vals["J3"]
         n = A.shape[0]
@@ -494,10 +513,15 @@ class _CharacterizationLMIs:
         eS = np.linalg.eigvalsh(_sym_np(self.NS.T @ lmi_S @ self.NS)).max()
         eC = -np.linalg.eigvalsh(np.block([[R, np.eye(n)], [np.eye(n), S]])).min()
         eL = -np.linalg.eigvalsh(np.block([[L3, np.eye(r)], [np.eye(r), J3]])).min() if r else -1.0
-        # Relative residuals: eigenvalue / (1 + kappa); solver round-off is relative.
-        scale = 1.0 + vals["kappa"]
-        worst = max(eR, eS, eC, eL) / scale
-        ok = worst <= self.opt.feasibility_rtol
+        # The strict LMIs (4.3.9), (4.3.10) must hold strictly (that is what certifies gamma);
+        # the non-strict couplings (4.3.11), (4.3.12) within round-off relative to their size.
+        scale_c = 1.0 + max(np.abs(R).max(), np.abs(S).max())
+        scale_l = 1.0 + (max(np.abs(L3).max(), np.abs(J3).max()) if r else 0.0)
+        worst = max(eR, eS, eC / scale_c, eL / scale_l)
+        ok = eR < 0 and eS < 0 and eC <= self.opt.feasibility_rtol * scale_c \
+            and eL <= self.opt.feasibility_rtol * scale_l
+        if strict:
+            ok = ok and eC < 0 and eL < 0
         return bool(ok), float(worst)
 
 
@@ -997,7 +1021,21 @@ def lft_gain_scheduled_hinf(P, block_sizes, nmeas: int, ncon: int, gamma: float 
             break
         parts = partition_lft_plant(Ps, block_sizes, nmeas, ncon)
         lmis = _CharacterizationLMIs(parts, block_sizes, opt)
-    ok, vals, status = lmis.solve(gamma_rs, minimize_kappa=opt.bound_variables)
+    # Decay-rate margin: the final (R, S) solve uses A + alpha I, which gives (4.3.9), (4.3.10)
+    # -- and hence the controller LMI -- a margin 2 alpha R (resp. S) in the directions where
+    # gamma does not enter; alpha is a fraction of the slowest plant mode and is halved
+    # until feasible (0 at worst).
+    eig_re = np.abs(np.linalg.eigvals(parts["A"]).real)
+    eig_re = eig_re[eig_re > 1e-9 * max(1.0, eig_re.max(initial=0.0))]
+    alpha = opt.decay_fraction * float(eig_re.min()) if (eig_re.size and opt.decay_fraction > 0) else 0.0
+    for _ in range(6):
+        lmis.decay = alpha
+        ok, vals, status = lmis.solve(gamma_rs, minimize_kappa=opt.bound_variables)
+        if ok or alpha == 0.0:
+            break
+        alpha = 0.0 if _ == 4 else alpha / 4
+    lmis.decay = 0.0
+    info["decay_rate"] = alpha * omega_s
     if not ok:
         raise SolverError(f"LFT gain scheduling: LMIs not solved at gamma {gamma_rs:.6g} "
                           f"(optimum {gamma_lmi:.6g}): {status}")
@@ -1044,14 +1082,15 @@ def _minimize_gamma(lmis: _CharacterizationLMIs, opt: LFTSynthesisOptions, info)
             raise InfeasibleError(f"LFT gain scheduling: gamma minimization failed ({status}); the "
                                   "plant may not be stabilizable by a gain-scheduled controller")
         g = float(v["gamma"].value)
-        # Confirm with the fixed-gamma problem (strictness margins included); step up if needed.
-        for _ in range(20):
+        # Confirm with the fixed-gamma problem (strictness margins included); step up if needed,
+        # else fall back on the bisection.
+        for _ in range(5):
             ok, _, status = lmis.solve(g, minimize_kappa=False)
             info["bisection"].append((g, ok))
             if ok:
                 return g
-            g *= 1 + opt.bisection_rtol
-        raise SolverError(f"LFT gain scheduling: SDP optimum {v['gamma'].value:.6g} not confirmed")
+            g *= 1 + 4 * opt.bisection_rtol
+        info["gamma_sdp_unconfirmed"] = float(v["gamma"].value)
     hi = opt.gamma_upper
     lo = 0.0
     while True:
