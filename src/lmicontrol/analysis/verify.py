@@ -33,7 +33,7 @@ import control
 from ..errors import VerificationError
 from .norms import hinf_norm, hinf_norm_hamiltonian, spectral_abscissa
 
-__all__ = ["closed_loop", "verify_controller", "partition_plant"]
+__all__ = ["closed_loop", "verify_controller", "partition_plant", "frequency_sweep_norm"]
 
 
 def _abcd(sys):
@@ -125,6 +125,66 @@ def closed_loop(P, K, nmeas: int, ncon: int) -> control.StateSpace:
     return control.ss(Acl, Bcl, Ccl, Dcl)
 
 
+def frequency_sweep_norm(sys, n_grid: int = 600, refine: int = 60) -> float:
+    """Lower bound of the H-infinity norm of a stable system by a refined frequency sweep.
+
+    ``sigma_max(G(j w))`` on a log grid spanning two decades beyond the pole
+    magnitudes (plus ``w = 0`` and the feedthrough), then a golden-section
+    refinement around the largest grid values.  Uses a Schur form of ``A`` so
+    each evaluation is a triangular solve (robust for stiff systems).
+    """
+    import scipy.linalg as sla
+    A, B, C, D = _abcd(sys)
+    n = A.shape[0]
+    if n == 0:
+        return float(np.linalg.norm(D, 2)) if D.size else 0.0
+    T, Z = sla.schur(A.astype(complex), output="complex")
+    Bt, Ct = Z.conj().T @ B, C @ Z
+
+    def sv(w):
+        X = sla.solve_triangular(1j * w * np.eye(n) - T, Bt)
+        return float(np.linalg.norm(D + Ct @ X, 2))
+
+    mags = np.abs(np.linalg.eigvals(A))
+    mags = mags[mags > 0]
+    lo = max(mags.min() / 100, 1e-9) if mags.size else 1e-3
+    hi = max(mags.max() * 100, 1.0) if mags.size else 1e3
+    grid = np.logspace(np.log10(lo), np.log10(hi), n_grid)
+    vals = np.array([sv(w) for w in grid])
+    best = max(float(vals.max()), sv(0.0), float(np.linalg.norm(D, 2)))
+    for i in np.argsort(vals)[-3:]:
+        a = np.log10(grid[max(i - 1, 0)]); b = np.log10(grid[min(i + 1, n_grid - 1)])
+        phi = (np.sqrt(5) - 1) / 2
+        c, d = b - phi * (b - a), a + phi * (b - a)
+        fc, fd = sv(10 ** c), sv(10 ** d)
+        for _ in range(refine):
+            if fc > fd:
+                b, d, fd = d, c, fc
+                c = b - phi * (b - a); fc = sv(10 ** c)
+            else:
+                a, c, fc = c, d, fd
+                d = a + phi * (b - a); fd = sv(10 ** d)
+        best = max(best, fc, fd)
+    return best
+
+
+def _hamiltonian_bracket_ok(sys, gamma: float) -> bool:
+    """True when the Hamiltonian test of :func:`hinf_norm_hamiltonian` finds no imaginary
+    eigenvalue at ``gamma`` (same criterion).  Guards its upper-bound doubling loop,
+    which never ends on closed loops with poles within ~1e-9 of the imaginary axis."""
+    A, B, C, D = _abcd(sys)
+    if gamma <= np.linalg.norm(D, 2):
+        return False
+    R = gamma ** 2 * np.eye(D.shape[1]) - D.T @ D
+    Rinv = np.linalg.inv(R)
+    Ah = A + B @ Rinv @ D.T @ C
+    H = np.block([[Ah, B @ Rinv @ B.T],
+                  [-C.T @ (np.eye(D.shape[0]) + D @ Rinv @ D.T) @ C, -Ah.T]])
+    eig = np.linalg.eigvals(H)
+    scale = max(1.0, np.max(np.abs(eig)))
+    return not bool(np.any(np.abs(eig.real) < 1e-9 * scale))
+
+
 def verify_controller(P, K, nmeas: int, ncon: int, gamma: float | None, rtol: float = 1e-6, *,
                       stability_tol: float = 1e-9, crosscheck: bool = True,
                       crosscheck_rtol: float = 1e-3, raise_on_failure: bool = True) -> dict:
@@ -144,7 +204,11 @@ def verify_controller(P, K, nmeas: int, ncon: int, gamma: float | None, rtol: fl
         The closed loop is declared internally stable when its spectral abscissa
         is below ``-stability_tol`` (absolute, in rad/s).
     crosscheck : bool
-        Also compute the norm by Hamiltonian bisection.  The verified norm is the
+        Also compute the norm by Hamiltonian bisection
+        (:func:`~lmicontrol.analysis.norms.hinf_norm_hamiltonian`), or, when its
+        imaginary-axis test is unreliable (stiff closed loops, whose fastest pole
+        makes its relative threshold exceed the slowest decay rate), by a refined
+        frequency sweep (:func:`frequency_sweep_norm`).  The verified norm is the
         larger of the two values; if they differ by more than ``crosscheck_rtol``
         (relative) a :class:`VerificationError` is raised, since one of them is
         then unreliable.
@@ -158,7 +222,8 @@ def verify_controller(P, K, nmeas: int, ncon: int, gamma: float | None, rtol: fl
         ``stable`` (bool), ``spectral_abscissa`` (float), ``verified_norm``
         (float, ``inf`` if unstable), ``norm_method`` (str), ``peak_frequency``
         (rad/s), plus ``norm_linfnorm``, ``norm_hamiltonian`` (or None),
-        ``gamma``, ``ok`` and ``message``.
+        ``norm_sweep`` (the cross-check used when the Hamiltonian test is
+        unreliable), ``gamma``, ``ok`` and ``message``.
 
     Raises
     ------
@@ -190,13 +255,22 @@ def verify_controller(P, K, nmeas: int, ncon: int, gamma: float | None, rtol: fl
     out["verified_norm"] = g_lin
     out["norm_method"] = "linfnorm (SLICOT AB13DD)"
     if crosscheck:
-        g_ham = hinf_norm_hamiltonian(cl, rtol=1e-7)
-        out["norm_hamiltonian"] = g_ham
-        out["verified_norm"] = max(g_lin, g_ham)
-        out["norm_method"] = "max(linfnorm, Hamiltonian bisection)"
-        if abs(g_lin - g_ham) > crosscheck_rtol * max(g_lin, g_ham, 1e-12):
+        if _hamiltonian_bracket_ok(cl, 4.0 * max(g_lin, 1e-12)):
+            g_x = hinf_norm_hamiltonian(cl, rtol=1e-7)
+            out["norm_hamiltonian"] = g_x
+            method = "Hamiltonian bisection"
+        else:
+            # Stiff closed loop (e.g. the 1e7 rad/s pole of W2 in section 5.4.1): the relative
+            # imaginary-axis threshold of hinf_norm_hamiltonian then flags stable modes as
+            # imaginary and its bracketing never ends.  Cross-check with a refined sweep instead.
+            g_x = frequency_sweep_norm(cl)
+            out["norm_sweep"] = g_x
+            method = "refined frequency sweep (Hamiltonian test unreliable: stiff closed loop)"
+        out["verified_norm"] = max(g_lin, g_x)
+        out["norm_method"] = f"max(linfnorm, {method})"
+        if abs(g_lin - g_x) > crosscheck_rtol * max(g_lin, g_x, 1e-12):
             return fail(f"verify_controller: the two H-infinity norm computations disagree "
-                        f"(linfnorm {g_lin:.6g}, Hamiltonian {g_ham:.6g}); closed loop is "
+                        f"(linfnorm {g_lin:.6g}, {method} {g_x:.6g}); closed loop is "
                         "numerically ill-conditioned, result not trusted")
     if gamma is not None and out["verified_norm"] > gamma * (1 + rtol):
         return fail(f"verify_controller: closed-loop H-infinity norm {out['verified_norm']:.6g} "

@@ -361,7 +361,7 @@ def hinfsyn_lmi(P, nmeas: int, ncon: int, *, gamma: float | None = None, gamma_r
                 solver: str = "CLARABEL", solver_fallback: bool = True,
                 state_scaling: str = "balance", io_scaling: bool = True,
                 rs_bound: float = 1e7, lmi_margin: float = 1e-8,
-                center_etas=(1.5, 1.2, 1.05, 1.01, 1.0),
+                center_etas=(1.5, 1.2, 1.05, 1.01, 1.0), reconstruction: str = "congruence",
                 order_tol: float = 1e-6, verify_rtol: float = 1e-6,
                 verify_crosscheck: bool = True) -> HinfSynthesisResult:
     """gamma-suboptimal H-infinity output-feedback synthesis by LMIs.
@@ -512,8 +512,23 @@ def hinfsyn_lmi(P, nmeas: int, ncon: int, *, gamma: float | None = None, gamma_r
                           f"at {gamma_txt}; the (R, S) point is too close to the boundary of (3.5.3). "
                           "Try a smaller rs_bound or a larger gamma_rtol.")
 
-    Theta, g_theta, st3 = _solve_theta(As, B1s, B2s, C1s, C2s, D11, D12s, D21s, Xcl, k, gamma_1,
-                                       lmi_margin, solver, solver_fallback, info)
+    if k == n and reconstruction == "congruence":
+        # diagonal (R, S)-balancing of the state coordinates: R~ = T^-1 R T^-1, S~ = T S T with
+        # R~_ii = S~_ii, which balances the magnitudes of the two halves of the controller LMI
+        # (an exact change of coordinates: the same (R, S) point, the same controller).
+        tb = (np.diag(Rv) / np.diag(Sv)) ** 0.25
+        info["rs_balancing"] = tb
+        Rb, Sb = Rv / tb[:, None] / tb[None, :], Sv * tb[:, None] * tb[None, :]
+        Ab = As * tb[None, :] / tb[:, None]
+        Ub, sigb, Vbt = np.linalg.svd(In - Rb @ Sb)
+        Mb = Ub * np.sqrt(sigb)[None, :]
+        Nb = Vbt.T * np.sqrt(sigb)[None, :]
+        Theta = _solve_theta_congruence(Ab, B1s / tb[:, None], B2s / tb[:, None], C1s * tb[None, :],
+                                        C2s * tb[None, :], D11, D12s, D21s, Rb, Sb, Mb, Nb, gamma_1,
+                                        lmi_margin, solver, solver_fallback, info)
+    else:
+        Theta, _, _ = _solve_theta(As, B1s, B2s, C1s, C2s, D11, D12s, D21s, Xcl, k, gamma_1,
+                                   lmi_margin, solver, solver_fallback, info)
     AK, BK, CK, DK = Theta[:k, :k], Theta[:k, k:], Theta[k:, :k], Theta[k:, k:]
     # back to original u, y: u = Su u~, y~ = Sy^-1 y
     BK = BK / sy[None, :]
@@ -563,7 +578,7 @@ def _solve_theta(A, B1, B2, C1, C2, D11, D12, D21, Xcl, k, gamma_1, margin, solv
     Psi = Psi_const + gamma_1 * Gm
     Gam, Lam = Pm.T, Qm                      # L(Theta) = Psi + Gam Theta Lam + (Gam Theta Lam)^T
     t0 = time.perf_counter()
-    Theta, lmax, rho = _explicit_theta(Psi, Gam, Lam)
+    Theta, lmax, rho = _explicit_theta_scaled(Psi, Gam, Lam)
     scale = max(1.0, np.abs(Psi).max())
     info["controller_lmi_explicit"] = dict(max_eig=lmax, rho=rho, time=time.perf_counter() - t0)
     if Theta is not None and lmax < -margin:
@@ -631,3 +646,98 @@ def _explicit_theta(Psi, Gam, Lam, factors=(2.0, 10.0, 100.0, 1.2, 1e3, 1e4)):
         if lmax < best[1]:
             best = (Theta, lmax, rho)
     return best
+
+
+def _ruiz_sym(M, iters=20):
+    """Diagonal d > 0 with max_j |d_i M_ij d_j| close to 1 for every row (symmetric Ruiz)."""
+    d = np.ones(M.shape[0])
+    for _ in range(iters):
+        r = np.abs(M * d[:, None] * d[None, :]).max(axis=1)
+        r = np.where(r > 0, r, 1.0)
+        d = d / np.sqrt(r)
+        if np.all(np.abs(r - 1) < 1e-3):
+            break
+    return d
+
+
+def _explicit_theta_scaled(Psi, Gam, Lam):
+    """:func:`_explicit_theta` on the diagonally equilibrated LMI.
+
+    ``D L(Theta) D`` with ``D`` diagonal (congruence: same sign) and ``Theta =
+    Dl Theta~ Dr`` (unit-norm columns of ``D Gam Dl`` and rows of ``Dr Lam D``);
+    the returned max eigenvalue is that of the *unscaled* LMI.
+    """
+    d = _ruiz_sym(Psi)
+    Psi_s = Psi * d[:, None] * d[None, :]
+    G = Gam * d[:, None]
+    L = Lam * d[None, :]
+    cl = np.linalg.norm(G, axis=0); cl = np.where(cl > 0, 1 / cl, 1.0)
+    rl = np.linalg.norm(L, axis=1); rl = np.where(rl > 0, 1 / rl, 1.0)
+    Th, lmax_s, rho = _explicit_theta(Psi_s, G * cl[None, :], L * rl[:, None])
+    if Th is None:
+        return None, np.inf, None
+    Theta = Th * cl[:, None] * rl[None, :]
+    GTL = Gam @ Theta @ Lam
+    lmax = float(np.linalg.eigvalsh(_sym(Psi + GTL + GTL.T)).max())
+    return Theta, lmax, rho
+
+
+def _solve_theta_congruence(A, B1, B2, C1, C2, D11, D12, D21, R, S, M, N, gamma_1, margin, solver,
+                            fallback, info):
+    """Full-order controller from the bounded-real LMI (3.5.4) in congruence-transformed form.
+
+    With ``Pi = [[R, I], [M^T, 0]]`` (so that ``X_cl Pi = [[I, S], [0, N^T]]``),
+    the congruence ``diag(Pi, I, I)`` turns (3.5.4) into
+
+        Psi^ + Gam^ Theta^ Lam^ + (Gam^ Theta^ Lam^)^T < 0,
+
+    affine in ``Theta^ = [[A^, B^], [C^, D^]]``, an invertible affine image of
+    ``Theta`` (Scherer, Gahinet & Chilali 1997):
+    ``A^ = N A_K M^T + N B_K C2 R + S B2 C_K M^T + S (A + B2 D_K C2) R``,
+    ``B^ = N B_K + S B2 D_K``, ``C^ = C_K M^T + D_K C2 R``, ``D^ = D_K``.
+    Its projections are exactly (3.5.1) and (3.5.2), so its feasibility margin is
+    that of the (R, S) point, and ``X_cl`` (whose condition number grows with
+    ``||R|| ||S||``) is never inverted.  Solved first by the explicit
+    projection-lemma formula, then, if that fails its numerical check, as an SDP.
+    """
+    n, m1, m2, p1, p2 = A.shape[0], B1.shape[1], B2.shape[1], C1.shape[0], C2.shape[0]
+    I, Z = np.eye, np.zeros
+    g = gamma_1
+    Psi = np.block([
+        [A @ R + R @ A.T, A, B1, R @ C1.T],
+        [A.T, A.T @ S + S @ A, S @ B1, C1.T],
+        [B1.T, B1.T @ S, -g * I(m1), D11.T],
+        [C1 @ R, C1, D11, -g * I(p1)]])
+    Psi = _sym(Psi)
+    Gam = np.block([[Z((n, n)), B2], [I(n), Z((n, m2))], [Z((m1, n)), Z((m1, m2))], [Z((p1, n)), D12]])
+    Lam = np.block([[I(n), Z((n, n)), Z((n, m1)), Z((n, p1))], [Z((p2, n)), C2, D21, Z((p2, p1))]])
+    t0 = time.perf_counter()
+    Th, lmax, rho = _explicit_theta_scaled(Psi, Gam, Lam)
+    step = dict(step="controller (explicit, congruence form)", solver="numpy", status="optimal",
+                time=time.perf_counter() - t0, check=lmax)
+    if Th is None or not lmax < -margin:
+        Thv = cp.Variable((n + m2, n + p2), name="Theta_hat")
+        GTL = Gam @ Thv @ Lam
+        L = Psi + GTL + GTL.T
+        prob = cp.Problem(cp.Minimize(0), [_sym(L) << -margin * np.eye(L.shape[0])])
+        st, used, dt = _solve(prob, solver, fallback, "controller LMI (3.5.4), congruence form",
+                              f"gamma = {g:.6g}")
+        if Thv.value is None or st in (cp.INFEASIBLE, cp.INFEASIBLE_INACCURATE):
+            raise SolverError(
+                f"hinfsyn_lmi: the controller LMI (3.5.4) is infeasible at gamma = {g:.6g} although "
+                "(3.5.1)-(3.5.3) were feasible (numerical trouble). Try a larger gamma_rtol or a "
+                "smaller rs_bound.")
+        Th = np.asarray(Thv.value)
+        G2 = Gam @ Th @ Lam
+        lmax = float(np.linalg.eigvalsh(_sym(Psi + G2 + G2.T)).max())
+        step = dict(step="controller (SDP, congruence form)", solver=used, status=st, time=dt, check=lmax)
+    info["solver_steps"].append(step)
+    info["controller_lmi_max_eig"] = lmax
+    Ah, Bh, Ch, Dh = Th[:n, :n], Th[:n, n:], Th[n:, :n], Th[n:, n:]
+    DK = Dh
+    Minv_T = np.linalg.inv(M.T)
+    Ninv = np.linalg.inv(N)
+    CK = (Ch - DK @ C2 @ R) @ Minv_T
+    BK = Ninv @ (Bh - S @ B2 @ DK)
+    AK = Ninv @ (Ah - N @ BK @ C2 @ R - S @ B2 @ CK @ M.T - S @ (A + B2 @ DK @ C2) @ R) @ Minv_T
+    return np.block([[AK, BK], [CK, DK]])
