@@ -79,13 +79,13 @@ designs:
     analysis:
       q2_deg: [0.0, 45.0, 90.0, 135.0, 180.0]   # Figures 5.8-5.10: q2 values not given in the thesis
       step_amplitude: [0.01, 0.01]              # rad, Figure 5.7
-      step_horizon: 15.0                        # s
+      step_horizon: 25.0                        # s
       step_points: 3001
       omega_range: [1.0e-4, 1.0e+5]             # rad/s, Figures 5.4-5.6
     nonlinear:                                  # Figure 5.11
       initial_deg: [0.0, 0.0]
       target_deg: [30.0, 60.0]
-      t_final: 15.0
+      t_final: 25.0
       dt: 1.0e-3
       method: trapezoidal
       iteration: newton

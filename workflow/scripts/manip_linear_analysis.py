@@ -9,7 +9,8 @@ from lmicontrol.pipeline import setup_script
 from lmicontrol.case_studies import manipulator
 from lmicontrol.io import read_statespace, write_npz, write_json
 from lmicontrol.interconnect import feedback_loops
-from lmicontrol.analysis.responses import settling_time, step_response_traces
+from lmicontrol.analysis.responses import settling_time, step_response_traces, bandwidth_crossing
+from lmicontrol.plotting import sigma
 from lmicontrol.analysis.norms import spectral_abscissa
 
 config = setup_script(snakemake)
@@ -37,8 +38,13 @@ for q2 in q2_values:
 write_npz(snakemake.output.traces, t=t, q2_deg=np.asarray(q2_values), outputs=np.asarray(outputs),
           controls=np.asarray(controls), amplitude=amplitude, design_q2_deg=design["q2_deg"])
 design_metrics = per_q2[f"{design['q2_deg']:g}"]
+# controller bandwidth: where the largest singular value of K falls through 0 dB for the last time (Figure 5.6)
+omega = np.logspace(-4, 6, 2001)
+controller_sigma_max = sigma(controller, omega)[:, 0]
 write_json(snakemake.output.metrics, {
     "design_q2_deg": design["q2_deg"],
     "settling_time_s": max(design_metrics["settling_time_s"]),
+    "overshoot_percent": max(design_metrics["overshoot_percent"]),
+    "controller_bandwidth_rad_s": bandwidth_crossing(omega, controller_sigma_max, 1.0),
     "per_q2": per_q2,
 })
