@@ -125,12 +125,14 @@ def closed_loop(P, K, nmeas: int, ncon: int) -> control.StateSpace:
     return control.ss(Acl, Bcl, Ccl, Dcl)
 
 
-def frequency_sweep_norm(sys, n_grid: int = 600, refine: int = 60) -> float:
+def frequency_sweep_norm(sys, n_grid: int = 600, refine: int = 60, extra_frequencies=()) -> float:
     """Lower bound of the H-infinity norm of a stable system by a refined frequency sweep.
 
     ``sigma_max(G(j w))`` on a log grid spanning two decades beyond the pole
     magnitudes (plus ``w = 0`` and the feedthrough), then a golden-section
-    refinement around the largest grid values.  Uses a Schur form of ``A`` so
+    refinement around the largest grid values; the resonance frequencies
+    ``|Im lambda|`` of ``A`` and ``extra_frequencies`` (e.g. the peak reported by
+    ``linfnorm``) are added to the grid.  Uses a Schur form of ``A`` so
     each evaluation is a triangular solve (robust for stiff systems).
     """
     import scipy.linalg as sla
@@ -149,7 +151,12 @@ def frequency_sweep_norm(sys, n_grid: int = 600, refine: int = 60) -> float:
     mags = mags[mags > 0]
     lo = max(mags.min() / 100, 1e-9) if mags.size else 1e-3
     hi = max(mags.max() * 100, 1.0) if mags.size else 1e3
-    grid = np.logspace(np.log10(lo), np.log10(hi), n_grid)
+    # log grid, plus the resonance frequencies |Im lambda| and the given extra frequencies
+    poles = np.linalg.eigvals(A)
+    grid = np.unique(np.concatenate([np.logspace(np.log10(lo), np.log10(hi), n_grid),
+                                     np.abs(poles.imag[np.abs(poles.imag) > 0]),
+                                     np.abs(np.asarray(extra_frequencies, float))]))
+    n_grid = grid.size
     vals = np.array([sv(w) for w in grid])
     best = max(float(vals.max()), sv(0.0), float(np.linalg.norm(D, 2)))
     for i in np.argsort(vals)[-3:]:
@@ -263,7 +270,7 @@ def verify_controller(P, K, nmeas: int, ncon: int, gamma: float | None, rtol: fl
             # Stiff closed loop (e.g. the 1e7 rad/s pole of W2 in section 5.4.1): the relative
             # imaginary-axis threshold of hinf_norm_hamiltonian then flags stable modes as
             # imaginary and its bracketing never ends.  Cross-check with a refined sweep instead.
-            g_x = frequency_sweep_norm(cl)
+            g_x = frequency_sweep_norm(cl, extra_frequencies=[w_peak])
             out["norm_sweep"] = g_x
             method = "refined frequency sweep (Hamiltonian test unreliable: stiff closed loop)"
         out["verified_norm"] = max(g_lin, g_x)

@@ -49,6 +49,7 @@ Convention: python-control ``hinfsyn`` -- the last ``ncon`` inputs of ``P`` are
 from __future__ import annotations
 
 import time
+import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -183,7 +184,9 @@ def _solve(prob, solver, fallback, what, gamma_txt):
     for s in solvers:
         t0 = time.perf_counter()
         try:
-            prob.solve(solver=s, **_SOLVER_OPTS.get(s, {}))
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", UserWarning)
+                prob.solve(solver=s, **_SOLVER_OPTS.get(s, {}))
         except cp.error.SolverError as exc:
             last = f"{s}: {exc}"
             continue
@@ -256,7 +259,9 @@ class _RSLmis:
         status, used = "solver failed", None
         for s in [solver] + ([x for x in ("CLARABEL", "SCS") if x != solver] if fallback else []):
             try:
-                self.prob.solve(solver=s, **_SOLVER_OPTS.get(s, {}))
+                with warnings.catch_warnings():
+                    warnings.simplefilter("ignore", UserWarning)
+                    self.prob.solve(solver=s, **_SOLVER_OPTS.get(s, {}))
                 status, used = self.prob.status, s
             except cp.error.SolverError:
                 status, used = "solver failed", s
@@ -293,7 +298,9 @@ class _RSLmis:
             self.eta.value = float(eta)
             t0 = time.perf_counter()
             try:
-                self.prob_c.solve(solver=solver, **_SOLVER_OPTS.get(solver, {}))
+                with warnings.catch_warnings():
+                    warnings.simplefilter("ignore", UserWarning)
+                    self.prob_c.solve(solver=solver, **_SOLVER_OPTS.get(solver, {}))
                 status = self.prob_c.status
             except cp.error.SolverError:
                 status = "solver failed"
@@ -472,6 +479,13 @@ def hinfsyn_lmi(P, nmeas: int, ncon: int, *, gamma: float | None = None, gamma_r
                 f"that does not satisfy the LMIs (3.5.1)-(3.5.3) (max eigenvalues {rec['check']}). "
                 "Try the other solver, a larger gamma, or a smaller rs_bound.")
         gamma_lmi = gamma_1 = float(gamma)
+        chk = rec["check"]
+        cmargin = 0.5 * min(-chk[0], -chk[1])
+        info["center_margin"] = cmargin
+        eta, Rc, Sc = lmis.center(gamma_1, center_etas, solver, solver_fallback, info, margin=cmargin)
+        info["coupling_eta_used"] = eta
+        if eta is not None:
+            Rv, Sv = Rc, Sc
     else:
         gamma_lmi, Rv, Sv, lo = lmis.bisect(gamma_rtol, solver, solver_fallback, info)
         info["gamma_lower"] = lo
@@ -537,7 +551,7 @@ def hinfsyn_lmi(P, nmeas: int, ncon: int, *, gamma: float | None = None, gamma_r
     K = control.ss(AK, BK, CK, DK) if k else control.ss([], [], [], DK)
     if np.any(D22 != 0):
         # synthesized for y0 = y - D22 u: u = K0 (y - D22 u)  ->  K = (I + K0 D22)^-1 K0
-        K = control.feedback(K, control.ss(D22), sign=-1)
+        K = control.feedback(K, control.ss([], [], [], D22), sign=-1)
     info["time_synthesis"] = time.perf_counter() - t_start
 
     # ---------------------------------------------------------------- verification

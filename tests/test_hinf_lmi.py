@@ -1,0 +1,167 @@
+"""Tests of the H-infinity LMI kernel (lmicontrol.synthesis.hinf_lmi) and the Riccati backend.
+
+Reference values:
+* regular random plants: the Riccati optimum of control.hinfsyn (SLICOT SB10AD);
+* RTAC (section 6.3): thesis gamma = 0.735;
+* manipulator (section 5.4.1): Riccati reference 0.9838 on a regularized plant
+  (thesis 0.9877).  The LMI infimum is not attained (double integrators), the
+  kernel's bounded problem lands at gamma = 1.0071 (measured, 2.4 % above).
+"""
+import numpy as np
+import pytest
+import control
+
+from lmicontrol.errors import InfeasibleError, NotStabilizableError
+from lmicontrol.analysis.verify import verify_controller
+from lmicontrol.analysis.norms import hinf_norm
+from lmicontrol.synthesis.hinf_lmi import hinfsyn_lmi, HinfSynthesisResult
+from lmicontrol.synthesis.riccati import hinfsyn_riccati, shift_imaginary_axis_modes
+from lmicontrol.models.manipulator import TwoLinkManipulator
+from lmicontrol.models.rtac import RTAC
+from lmicontrol.weights import Weight
+from lmicontrol.interconnect import mixed_sensitivity_plant, weighted_disturbance_plant
+
+
+# ----------------------------------------------------------------------------- plants
+def regular_plant(seed):
+    """Stable random plant with D12 = [1; 0], D21 = [0, 1] (Riccati applicable)."""
+    rng = np.random.default_rng(seed)
+    n, m1, m2, p1, p2 = 4, 2, 1, 2, 1
+    A = rng.standard_normal((n, n))
+    A = A - (np.max(np.linalg.eigvals(A).real) + 0.5) * np.eye(n)
+    B = rng.standard_normal((n, m1 + m2))
+    C = rng.standard_normal((p1 + p2, n))
+    D = np.zeros((p1 + p2, m1 + m2))
+    D[:p1, m1:] = [[1.0], [0.0]]
+    D[p1:, :m1] = [[0.0, 1.0]]
+    return control.ss(A, B, C, D)
+
+
+def manipulator_plant():
+    """Mixed-sensitivity plant of section 5.4.1 at q2 = 180 deg (10 states)."""
+    G = TwoLinkManipulator().linearize(0.0, np.pi)
+    W1 = Weight(tuple(np.polymul([1, 0.7826], [1, 0.7826])),
+                tuple(1.25 * np.polymul([1, 0.007], [1, 0.007])), "W1")
+    W2 = Weight((1.0, 10.0), (1e-4, 1e-4 * 1e7), "W2")
+    W3 = Weight((1.0, 1.0, 0.25), (25.0,), "W3")
+    return mixed_sensitivity_plant(G, W1, W2, W3)
+
+
+def rtac_plant():
+    """Disturbance-rejection plant of section 6.3 at theta = pi/4 (6 states, D21 = 0)."""
+    G = RTAC().linearize(np.pi / 4)
+    W2 = Weight((5.0,), (1.0,), "W2")            # W2^-1 = 0.2
+    W3 = Weight((0.1, 1.0), (1.0, 0.1), "W3")    # W3^-1 = 10 (s + 0.1)/(s + 10)
+    return weighted_disturbance_plant(G, 1, W2, W3)
+
+
+@pytest.fixture(scope="module")
+def manip_result():
+    P, s = manipulator_plant()
+    return P, s, hinfsyn_lmi(P, s["n_y"], s["n_u"])
+
+
+@pytest.fixture(scope="module")
+def rtac_result():
+    P, s = rtac_plant()
+    return P, s, hinfsyn_lmi(P, s["n_y"], s["n_u"])
+
+
+# ----------------------------------------------------------------------------- tests
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_lmi_matches_riccati_on_regular_plant(seed):
+    P = regular_plant(seed)
+    ric = hinfsyn_riccati(P, 1, 1)
+    lmi = hinfsyn_lmi(P, 1, 1, gamma_rtol=1e-3)
+    assert isinstance(lmi, HinfSynthesisResult)
+    g_ric = ric.gamma_lmi
+    # LMI optimum within the bisection tolerance of the Riccati optimum
+    assert g_ric * (1 - 2e-3) <= lmi.gamma_lmi <= g_ric * (1 + 2e-3)
+    # returned level gamma_lmi (1 + gamma_rtol); the verified norm respects it
+    assert lmi.gamma == pytest.approx(lmi.gamma_lmi * (1 + 1e-3), rel=1e-12)
+    assert lmi.verified_norm <= lmi.gamma * (1 + 1e-6)
+    assert lmi.verified_norm >= g_ric * (1 - 1e-4)       # cannot beat the optimum
+    assert lmi.order == 4
+    # independent re-verification of the returned controller
+    v = verify_controller(P, lmi.controller, 1, 1, lmi.gamma)
+    assert v["stable"] and v["verified_norm"] == pytest.approx(lmi.verified_norm, rel=1e-6)
+    assert hinf_norm(lmi.closed_loop)[0] == pytest.approx(lmi.verified_norm, rel=1e-5)
+
+
+def test_rtac_gamma_matches_thesis(rtac_result):
+    P, s, r = rtac_result
+    assert r.order == 6
+    assert r.info["verification"]["stable"]
+    assert r.verified_norm <= r.gamma * (1 + 1e-6)
+    # thesis: gamma = 0.735 (section 6.3); measured 0.7357 (LMI optimum 0.7349)
+    assert r.gamma == pytest.approx(0.735, abs=2e-3)
+    assert r.gamma_lmi == pytest.approx(0.7349, abs=1e-3)
+
+
+def test_rtac_fixed_gamma_feasible(rtac_result):
+    P, s, _ = rtac_result
+    r = hinfsyn_lmi(P, s["n_y"], s["n_u"], gamma=0.8)
+    assert r.gamma == 0.8 and r.gamma_lmi == 0.8
+    assert r.verified_norm <= 0.8 * (1 + 1e-6)
+
+
+def test_infeasible_gamma_raises_with_gamma_in_message(rtac_result):
+    P, s, _ = rtac_result
+    with pytest.raises(InfeasibleError, match=r"gamma = 0\.5\b"):
+        hinfsyn_lmi(P, s["n_y"], s["n_u"], gamma=0.5)
+
+
+def test_manipulator_problem(manip_result):
+    P, s, r = manip_result
+    assert P.nstates == 10
+    v = r.info["verification"]
+    assert v["stable"] and v["spectral_abscissa"] < 0
+    assert r.order == 10
+    assert r.verified_norm <= r.gamma * (1 + 1e-6)
+    # Riccati reference (regularized plant) 0.9838; the kernel measured gamma = 1.0071,
+    # verified norm 1.0028.  Bounds catch a regression of either number.
+    assert 0.9838 <= r.gamma <= 0.9838 * 1.03
+    assert r.gamma == pytest.approx(1.0071, abs=5e-3)
+    assert r.verified_norm == pytest.approx(1.0028, abs=5e-3)
+    # independent re-check of the returned controller on the unmodified plant
+    v2 = verify_controller(P, r.controller, s["n_y"], s["n_u"], r.gamma)
+    assert v2["verified_norm"] == pytest.approx(r.verified_norm, rel=1e-6)
+
+
+def test_not_stabilizable_plant_raises():
+    # unstable mode x1 (pole +1) is not reached by u
+    A = np.diag([1.0, -1.0])
+    B = np.array([[1.0, 0.0], [0.0, 1.0]])           # [w, u]
+    C = np.array([[1.0, 1.0], [0.0, 0.0], [1.0, 1.0]])  # [z; u-penalty; y]
+    D = np.array([[0.0, 0.0], [0.0, 1.0], [1.0, 0.0]])
+    with pytest.raises(NotStabilizableError, match="not stabilizable"):
+        hinfsyn_lmi(control.ss(A, B, C, D), 1, 1)
+
+
+def test_not_detectable_plant_raises():
+    # unstable mode x1 is controllable but not seen by y
+    A = np.diag([1.0, -1.0])
+    B = np.array([[1.0, 1.0], [0.0, 1.0]])
+    C = np.array([[1.0, 0.0], [0.0, 0.0], [0.0, 1.0]])
+    D = np.array([[0.0, 0.0], [0.0, 1.0], [1.0, 0.0]])
+    with pytest.raises(NotStabilizableError, match="not detectable"):
+        hinfsyn_lmi(control.ss(A, B, C, D), 1, 1)
+
+
+def test_nonzero_d22_is_handled():
+    P = regular_plant(0)
+    D = np.array(P.D, float)
+    D[-1, -1] = 0.4
+    P22 = control.ss(P.A, P.B, P.C, D)
+    r = hinfsyn_lmi(P22, 1, 1)
+    # D22 does not change the achievable performance (loop transformation)
+    r0 = hinfsyn_lmi(P, 1, 1)
+    assert r.gamma_lmi == pytest.approx(r0.gamma_lmi, rel=1e-9)
+    assert r.verified_norm <= r.gamma * (1 + 1e-6)
+
+
+def test_shift_imaginary_axis_modes_moves_only_critical_eigenvalues():
+    A = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, -3.0]])
+    A2, k = shift_imaginary_axis_modes(A, 1e-2)
+    assert k == 2
+    np.testing.assert_allclose(np.sort(np.linalg.eigvals(A2).real), [-3.0, -1e-2, -1e-2], atol=1e-7)
