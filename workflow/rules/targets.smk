@@ -11,3 +11,21 @@ for _tag in IMPLEMENTED_FIGURES:
             figure_outputs(_tag),
         localrule: True
         default_target: False
+
+
+# Any other `fig...` target is not a figure this pipeline builds: fail with the list of those it does.
+rule unknown_figure:
+    output:
+        "fig{name}",
+    wildcard_constraints:
+        name=r"[^/.]+",
+    params:
+        implemented=IMPLEMENTED_FIGURES,
+        planned=[tag for tag, fig in FIGURES.items() if fig["status"] != "implemented"],
+    log:
+        "logs/unknown_figure_{name}.log",
+    localrule: True
+    conda:
+        "../envs/lmicontrol.yaml"
+    script:
+        "../scripts/unknown_figure.py"
