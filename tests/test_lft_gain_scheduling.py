@@ -3,7 +3,7 @@ import numpy as np
 import control
 import pytest
 
-from lmicontrol.errors import InfeasibleError, SolverError, VerificationError
+from lmicontrol.errors import InfeasibleError, VerificationError
 from lmicontrol.lft import AffineParameterDependentSystem, ParameterBox, affine_to_lft
 from lmicontrol.lpv_plants import missile_lft_plant
 from lmicontrol.synthesis import lft_gain_scheduling as gs
@@ -170,14 +170,38 @@ def test_missile_lmi_step_gamma(missile):
     assert abs(g - 0.33) / 0.33 < 0.15            # same ballpark as the thesis
 
 
-@pytest.mark.xfail(raises=SolverError, strict=False,
-                   reason="missile reconstruction is numerically unresolved: the controller LMI "
-                          "margin is ~1e-7 of its norm (weights span 0.2 to 1e4 rad/s)")
-def test_missile_full_synthesis(missile):
-    res = lft_gain_scheduled_hinf(missile.plant, missile.block_sizes, missile.nmeas, missile.ncon,
-                                  frequency_scale=100.0, kappa_max=1e6)
-    assert res.order == 6
+@pytest.fixture(scope="module")
+def missile_result(missile):
+    return lft_gain_scheduled_hinf(missile.plant, missile.block_sizes, missile.nmeas, missile.ncon,
+                                   **missile.info["recommended_options"])
+
+
+def test_missile_full_synthesis(missile_result):
+    """Chapter 7: thesis gamma = 0.33 with a 6th-order controller; prototype 0.34, worst 0.23.
+
+    Measured here: gamma_lmi = 0.3091, gamma = 1.1 gamma_lmi = 0.3400, 6 states,
+    worst frozen norm 0.1926 over 4 corners + 200 random Theta.
+    """
+    res = missile_result
+    assert res.gamma_lmi == pytest.approx(0.3091, rel=0.03)
     assert res.gamma == pytest.approx(1.1 * res.gamma_lmi)
-    assert res.gamma < 0.4
-    assert res.frozen_points >= 4 + 200
+    assert abs(res.gamma - 0.33) / 0.33 < 0.1          # thesis value, compared, not tuned to
+    assert res.order == 6
+    assert res.block_sizes == [1, 1]
+    assert res.frozen_points == 4 + 200
     assert res.frozen_worst_norm <= res.gamma * (1 + 1e-6)
+    assert res.frozen_worst_norm == pytest.approx(0.1926, rel=0.1)
+    assert res.info["certified_theta_radius"] > 1.0   # gamma < 1: thesis form covers the box
+    K = res.controller
+    assert (K.ninputs, K.noutputs) == (2 + 2, 1 + 2)   # [e, q, theta-channel], [delta_m, theta-channel]
+
+
+def test_missile_controller_scheduled_in_physical_parameters(missile, missile_result):
+    """u = F_l(K, Theta(p)) y at a physical (Z_alpha, M_alpha) inside the box closes a stable loop."""
+    from lmicontrol.analysis.verify import closed_loop
+    from lmicontrol.analysis.norms import hinf_norm
+
+    p = (1.0, 80.0)
+    theta = missile.lft.box.normalize(p)
+    cl = closed_loop(missile.lft.frozen(p), missile_result.scheduled(theta), 2, 1)
+    assert hinf_norm(cl)[0] <= missile_result.gamma

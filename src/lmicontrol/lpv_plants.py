@@ -168,7 +168,10 @@ def missile_lft_plant(z_alpha_bounds=(0.5, 4.0), m_alpha_bounds=(0.0, 106.0),
                           info={"w": ["r"], "z": ["z1 = W1 e", "z2 = W2 delta_m"],
                                 "y": ["e = r - a_zv", "q"], "u": ["delta_m"],
                                 "balanced_weights": bool(balance_weights),
-                                "section": "chapter 7, (7.3.1)-(7.3.3)"})
+                                "section": "chapter 7, (7.3.1)-(7.3.3)",
+                                # numerical options under which the synthesis was measured to
+                                # succeed (weights span 0.2 to 1e4 rad/s): time scaling s -> s/100
+                                "recommended_options": {"frequency_scale": 100.0}})
 
 
 def rtac_lft_plant(*args, **kwargs):  # pragma: no cover - placeholder replaced below

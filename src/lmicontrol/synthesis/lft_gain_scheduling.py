@@ -140,6 +140,12 @@ class LFTSynthesisOptions:
         ``X_cl`` (whose condition number grows like ``||R|| ||S||``); see
         :func:`_reconstruct_congruence`.  Measured on the missile: the ``x_cl``
         route fails there (the Omega LMI margin is 1e-11 of ``||Psi||``).
+    scaling_completion : {"balanced", "identity"}
+        Choice of ``L1, L2`` in (4.3.18), see :func:`_scaling_L`.
+    theta_scaling_bound : float or None
+        In the final solve (after rebalancing, where ``L3 ~ J3``), also
+        ``L3, J3 <= theta_scaling_bound I``: this bounds ``L3 J3``, hence the
+        condition number of ``L``.  None: only ``kappa``.
     omega_congruence : bool
         Solve the Omega LMI after the congruence with ``X_cl^-1/2``.
     omega_margin_fraction : float
@@ -171,16 +177,18 @@ class LFTSynthesisOptions:
     coupling_margin: float = 1e-7
     reconstruction_split: float = 0.5
     decay_fraction: float = 0.5
-    centering: str = "kappa"
+    centering: str = "trace"
     trace_kappa_bound: float = 1e6
-    kappa_relax: float | None = 10.0
+    kappa_relax: float | None = None
     coupling_beta: float = 1.05
     rebalance_iterations: int = 1
     feasibility_rtol: float = 1e-8
-    reconstruction: str = "congruence"
+    reconstruction: str = "x_cl"
+    scaling_completion: str = "balanced"
+    theta_scaling_bound: float | None = 100.0
     omega_congruence: bool = True
     omega_margin_fraction: float = 0.5
-    omega_norm_bound: float = 1e6
+    omega_norm_bound: float | None = None
     solver: str = "CLARABEL"
     n_random: int = 200
     seed: int = 0
@@ -357,7 +365,7 @@ class _CharacterizationLMIs:
         self.NS = sla.block_diag(NS0, np.eye(r + p1))
         self.decay = 0.0
 
-    def build(self, gamma, gamma_is_variable=False, beta=1.0, margin=None):
+    def build(self, gamma, gamma_is_variable=False, beta=1.0, margin=None, theta_bound=None):
         """cvxpy variables and constraints at fixed gamma (or gamma a variable, unit form).
 
         ``beta`` tightens the coupling LMIs to ``[[R, beta I], [beta I, S]] >= 0``;
@@ -411,6 +419,8 @@ class _CharacterizationLMIs:
         if r:
             cons += [_sym(cp.bmat([[L3, beta * np.eye(r)], [beta * np.eye(r), J3]])) >> cm * np.eye(2 * r),  # (4.3.12)
                      L3 << kappa * np.eye(r), J3 << kappa * np.eye(r)]
+            if theta_bound is not None:
+                cons += [L3 << theta_bound * np.eye(r), J3 << theta_bound * np.eye(r)]
         variables = dict(R=R, S=S, L3=L3 if r else None, J3=J3 if r else None, kappa=kappa,
                          gamma=g_perf if gamma_is_variable else None)
         return variables, cons
@@ -437,7 +447,8 @@ class _CharacterizationLMIs:
             return False, vals, f"{status} but relative residual {worst:.2e} > 0"
         if not minimize_kappa:
             return True, vals, status
-        v_k, cons_k = self.build(gamma, beta=self.opt.coupling_beta)
+        v_k, cons_k = self.build(gamma, beta=self.opt.coupling_beta,
+                                 theta_bound=self.opt.theta_scaling_bound)
         if self.opt.centering == "trace":
             cons_k.append(v_k["kappa"] <= self.opt.trace_kappa_bound)
             objective = cp.trace(v_k["R"]) + cp.trace(v_k["S"])
@@ -456,7 +467,8 @@ class _CharacterizationLMIs:
         # directions of the outer factors where gamma does not enter (e.g. x with C2 x = 0
         # in (4.3.10)) otherwise keep only the tiny lmi_margin, and so does the Omega LMI.
         t = cp.Variable(name="t")
-        v_t, cons_t = self.build(gamma, beta=self.opt.coupling_beta, margin=t)
+        v_t, cons_t = self.build(gamma, beta=self.opt.coupling_beta, margin=t,
+                                 theta_bound=self.opt.theta_scaling_bound)
         if self.opt.centering == "trace":
             trace_star = float(np.trace(vals["R"]) + np.trace(vals["S"]))
             cons_t += [cp.trace(v_t["R"]) + cp.trace(v_t["S"]) <= self.opt.kappa_relax * trace_star,
@@ -543,7 +555,7 @@ def _balancing_transform(P_c, P_o):
     return T
 
 
-def _rebalanced_plant(P, block_sizes, vals):
+def _rebalanced_plant(P, block_sizes, vals, return_values=False):
     """Plant in coordinates where ``(R, S)`` and each ``(J3_i, L3_i)`` are balanced.
 
     States: ``x~ = T x`` (``R -> T R T^T``, ``S -> T^-T S T^-1``).  Theta
@@ -564,17 +576,29 @@ def _rebalanced_plant(P, block_sizes, vals):
     m, p = B.shape[1], C.shape[0]
     Lin = sla.block_diag(np.linalg.inv(Dch), np.eye(m - r))   # inputs:  w = D^-1 w~
     Lout = sla.block_diag(Dch, np.eye(p - r))                 # outputs: z~ = D z
-    return control.ss(T @ A @ Ti, T @ B @ Lin, Lout @ C @ Ti, Lout @ Dm @ Lin)
+    P_new = control.ss(T @ A @ Ti, T @ B @ Lin, Lout @ C @ Ti, Lout @ Dm @ Lin)
+    if not return_values:
+        return P_new
+    Dinv = np.linalg.inv(Dch)
+    new_vals = dict(vals)
+    new_vals.update(R=_sym_np(T @ vals["R"] @ T.T), S=_sym_np(Ti.T @ vals["S"] @ Ti),
+                    J3=_sym_np(Dch @ vals["J3"] @ Dch.T), L3=_sym_np(Dinv.T @ vals["L3"] @ Dinv))
+    return P_new, new_vals
 
 
 # --------------------------------------------------------------------------------------
 # Step 2: controller reconstruction (section 4.3.1)
 # --------------------------------------------------------------------------------------
-def _scaling_L(L3, J3, r):
-    """``L = [[L1, L2], [L2^T, L3]]`` of (4.3.18)-(4.3.19) with ``L2 = I``, ``L1 = (L3 - J3^-1)^-1``.
+def _scaling_L(L3, J3, r, completion="balanced"):
+    """Completion ``L = [[L1, L2], [L2^T, L3]] > 0`` with ``(L^-1)_22 = J3`` (4.3.18)-(4.3.19).
 
-    Both blocks commute with Theta (``L3, J3`` in ``L_Delta``, which is closed under
-    inversion), ``L > 0`` and ``(L^-1)_22 = J3``.
+    Needs ``G = L3 - J3^-1 > 0``; then ``L2^T L1^-1 L2 = G``.  Both choices
+    below are block diagonal with the structure of Theta, so they commute with it
+    (the thesis's ``L2 = U^T`` from an SVD does not, for repeated blocks):
+
+    * ``"identity"``: ``L2 = I``, ``L1 = G^-1`` (the prototype's choice);
+    * ``"balanced"``: ``L1 = L3``, ``L2 = L3^1/2 G^1/2`` -- condition number of
+      ``L`` about ``4 ||L3 J3||`` instead of growing with ``||L3|| / ||G||``.
     """
     if not r:
         return np.zeros((0, 0)), np.zeros((0, 0))
@@ -583,8 +607,13 @@ def _scaling_L(L3, J3, r):
     if g_eigs.min() <= 0:
         raise SolverError(f"reconstruction: L3 - J3^-1 is not positive definite (min eig "
                           f"{g_eigs.min():.3g}); increase coupling_beta")
-    L1 = _sym_np(np.linalg.inv(gap))
-    L = np.block([[L1, np.eye(r)], [np.eye(r), L3]])
+    if completion == "identity":
+        L1 = _sym_np(np.linalg.inv(gap))
+        L2 = np.eye(r)
+    else:
+        L1 = L3
+        L2 = _sqrtm_pd(L3)[0] @ _sqrtm_pd(gap)[0]
+    L = _sym_np(np.block([[L1, L2], [L2.T, L3]]))
     return L, _sym_np(np.linalg.inv(L))
 
 
@@ -662,7 +691,8 @@ def _reconstruct_congruence(parts, block_sizes, vals, gamma, options, info):
     A = p["A"]
     R, S, L3, J3 = vals["R"], vals["S"], vals["L3"], vals["J3"]
     Z = np.zeros
-    L, L_inv = _scaling_L(L3, J3, r)
+    L, L_inv = _scaling_L(L3, J3, r, options.scaling_completion)
+    info["cond_L"] = float(np.linalg.cond(L)) if r else 1.0
     g_th = 1.0 if options.scaling_form == "unit" else gamma
     Lam_in = sla.block_diag(g_th * L, gamma * np.eye(m1))
     Lam_out = sla.block_diag(g_th * L_inv, gamma * np.eye(p1))
@@ -714,9 +744,12 @@ def _reconstruct_congruence(parts, block_sizes, vals, gamma, options, info):
         scale = float(np.linalg.norm(Psi_e, 2))
         G = Gam_e @ Thv @ Lam_e
         F = Psi_e / scale + (G + G.T) / scale
-        prob = cp.Problem(cp.Minimize(t), [_sym(F) << t * np.eye(F.shape[0]),
-                                           cp.sigma_max(Thv) <= options.omega_norm_bound * scale])
+        cons = [_sym(F) << t * np.eye(F.shape[0]), t >= -1.0]
+        if options.omega_norm_bound is not None:
+            cons.append(cp.sigma_max(Thv) <= options.omega_norm_bound * scale)
+        prob = cp.Problem(cp.Minimize(t), cons)
         status = _solve(prob, options.solver)
+        info["theta_sdp_t"] = None if t.value is None else float(t.value)
         if Thv.value is None:
             raise SolverError(f"reconstruction: congruence-form controller LMI not solved ({status}); "
                               f"projection margins {info['projection_max_eig']}")
@@ -768,20 +801,8 @@ def _reconstruct_xcl(parts, block_sizes, vals, gamma, options: LFTSynthesisOptio
         raise SolverError(f"reconstruction: X_cl of (4.3.17) is not positive definite (eigenvalues "
                           f"{x_eigs.min():.3g} .. {x_eigs.max():.3g}); try a larger gamma_backoff or "
                           "bound_variables=True")
-    # (4.3.18)-(4.3.19) with L2 = I, L1 = (L3 - J3^-1)^-1 (both commute with Theta).
-    if r:
-        gap = L3 - np.linalg.inv(J3)
-        gap = _sym_np(gap)
-        g_eigs = np.linalg.eigvalsh(gap)
-        if g_eigs.min() <= 0:
-            raise SolverError(f"reconstruction: L3 - J3^-1 is not positive definite (min eig "
-                              f"{g_eigs.min():.3g}); increase coupling_margin")
-        L1 = _sym_np(np.linalg.inv(gap))
-        L2 = np.eye(r)
-        L = np.block([[L1, L2], [L2.T, L3]])
-        L_inv = _sym_np(np.linalg.inv(L))
-    else:
-        L = L_inv = np.zeros((0, 0))
+    # (4.3.18)-(4.3.19): L1, L2 commuting with Theta, see _scaling_L.
+    L, L_inv = _scaling_L(L3, J3, r, options.scaling_completion)
     g_th = 1.0 if options.scaling_form == "unit" else gamma
     Lam_in = sla.block_diag(g_th * L, gamma * np.eye(m1))        # gamma * cal L   (4.3.20)
     Lam_out = sla.block_diag(g_th * L_inv, gamma * np.eye(p1))   # gamma * cal J
@@ -843,8 +864,10 @@ def _reconstruct_xcl(parts, block_sizes, vals, gamma, options: LFTSynthesisOptio
     Omt = cp.Variable((U_P.shape[1], U_Q.shape[1]), name="Omega_tilde")
     t = cp.Variable(name="t")
     F = Psi_n + U_P @ Omt @ U_Q.T + U_Q @ Omt.T @ U_P.T                 # (4.3.21), normalized
-    bound = cp.sigma_max(Omt) <= options.omega_norm_bound
-    prob = cp.Problem(cp.Minimize(t), [_sym(F) << t * np.eye(dim), bound])
+    cons = [_sym(F) << t * np.eye(dim), t >= -1.0]
+    if options.omega_norm_bound is not None:
+        cons.append(cp.sigma_max(Omt) <= options.omega_norm_bound)
+    prob = cp.Problem(cp.Minimize(t), cons)
     status = _solve(prob, options.solver)
     if status not in ("optimal", "optimal_inaccurate") or t.value is None:
         raise SolverError(f"reconstruction: Omega LMI (4.3.21) solver status {status}")
@@ -862,14 +885,23 @@ def _reconstruct_xcl(parts, block_sizes, vals, gamma, options: LFTSynthesisOptio
     status2 = _solve(prob2, options.solver)
     Omt_val = Omt.value if (status2 in ("optimal", "optimal_inaccurate") and Omt.value is not None) \
         else Omt_best
-    Om = psi_scale * np.linalg.solve(R_P, np.linalg.solve(R_Q, np.asarray(Omt_val).T).T)
-    Om = np.asarray(Om, float)
-    F_val = Psi + Pbar.T @ Om @ Qbar + Qbar.T @ Om.T @ Pbar
-    info["omega_lmi_max_eig"] = float(np.linalg.eigvalsh(_sym_np(F_val)).max())
+    def to_omega(Ot):
+        return psi_scale * np.linalg.solve(R_P, np.linalg.solve(R_Q, np.asarray(Ot, float).T).T)
+
+    def max_eig(Om):
+        F_val = Psi + Pbar.T @ Om @ Qbar + Qbar.T @ Om.T @ Pbar
+        return float(np.linalg.eigvalsh(_sym_np(F_val)).max())
+
+    Om = to_omega(Omt_val)
+    lmax = max_eig(Om)
+    if lmax >= 0 and Omt_best is not None:       # min-norm point inaccurate: best-margin point
+        Om = to_omega(Omt_best)
+        lmax = max_eig(Om)
+    info["omega_lmi_max_eig"] = lmax
     info["omega_norm"] = float(np.linalg.norm(Om, 2))
-    if info["omega_lmi_max_eig"] >= 0:
+    if lmax >= 0:
         raise SolverError(f"reconstruction: Omega violates (4.3.21) (largest eigenvalue "
-                          f"{info['omega_lmi_max_eig']:.3g}); solver inaccurate")
+                          f"{lmax:.3g}); solver inaccurate")
     # Omega = [[A_K, B_K1, B_Ktheta], [C_K1, D_K11, D_K1theta], [C_Ktheta, D_Ktheta1, D_Kthetatheta]]
     AK, BK = Om[:k, :k], Om[:k, k:]
     CK, DK = Om[k:, :k], Om[k:, k:]
@@ -1036,6 +1068,14 @@ def lft_gain_scheduled_hinf(P, block_sizes, nmeas: int, ncon: int, gamma: float 
         alpha = 0.0 if _ == 4 else alpha / 4
     lmis.decay = 0.0
     info["decay_rate"] = alpha * omega_s
+    if ok and opt.rebalance_iterations > 0:
+        # Final coordinates: the solution itself balanced (R = S, L3 = J3 diagonal), so that
+        # the diagonal equilibration of the controller LMI acts like R^-1/2, S^-1/2.
+        try:
+            Ps, vals = _rebalanced_plant(Ps, block_sizes, vals, return_values=True)
+            parts = partition_lft_plant(Ps, block_sizes, nmeas, ncon)
+        except np.linalg.LinAlgError:
+            pass
     if not ok:
         raise SolverError(f"LFT gain scheduling: LMIs not solved at gamma {gamma_rs:.6g} "
                           f"(optimum {gamma_lmi:.6g}): {status}")
