@@ -1,0 +1,67 @@
+"""Benchmark of the LFT gain-scheduled H-infinity synthesis (not a timed test).
+
+Runs the complete synthesis (bisection, reconstruction, frozen-parameter
+verification at the corners and 200 random Theta) on the case studies and
+prints a Markdown table; the numbers recorded in ``benchmarks/lft_results.md``
+come from this script::
+
+    OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1 \\
+        .venv/bin/python benchmarks/bench_lft.py [--repeat 3]
+
+Target (issue): one synthesis, bisection included, under 30 s.
+"""
+from __future__ import annotations
+
+import argparse
+import platform
+import time
+
+import numpy as np
+
+from lmicontrol.lpv_plants import missile_lft_plant
+from lmicontrol.synthesis.lft_gain_scheduling import lft_gain_scheduled_hinf
+
+
+def _cases():
+    missile = missile_lft_plant()
+    yield "missile (ch. 7)", missile, dict(missile.info["recommended_options"])
+    try:
+        from lmicontrol.lpv_plants import rtac_lft_plant
+        rtac = rtac_lft_plant()
+    except NotImplementedError:
+        return
+    yield "RTAC (6.4)", rtac, dict(rtac.info.get("recommended_options", {}))
+
+
+def main(repeat: int = 1):
+    rows = []
+    for name, dp, options in _cases():
+        times, res, err = [], None, None
+        for _ in range(repeat):
+            t0 = time.perf_counter()
+            try:
+                res = lft_gain_scheduled_hinf(dp.plant, dp.block_sizes, dp.nmeas, dp.ncon, **options)
+            except Exception as exc:            # report, do not hide
+                err = f"{type(exc).__name__}: {str(exc)[:160]}"
+                times.append(time.perf_counter() - t0)
+                break
+            times.append(time.perf_counter() - t0)
+        if res is None:
+            rows.append(f"| {name} | {options} | - | - | - | - | - | {min(times):.2f} | {err} |")
+            continue
+        i = res.info
+        rows.append(
+            f"| {name} | {options} | {res.gamma_lmi:.4f} | {res.gamma:.4f} | {res.order} | "
+            f"{res.frozen_worst_norm:.4f} | {res.frozen_points} | "
+            f"{np.median(times):.2f} (LMI {i['time_lmi']:.2f}, rec. {i['time_reconstruction']:.2f}, "
+            f"verif. {i['time_verification']:.2f}) | ok |")
+    print(f"python {platform.python_version()}, {platform.machine()}, repeat={repeat}\n")
+    print("| case | options | gamma_lmi | gamma | order | frozen worst | frozen points | time [s] | status |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    print("\n".join(rows))
+
+
+if __name__ == "__main__":
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--repeat", type=int, default=1)
+    main(ap.parse_args().repeat)
