@@ -314,44 +314,46 @@ class _RSLmis:
                     return eta, self.R.value, self.S.value
         return None, None, None
 
-    def bisect(self, rtol, solver, fallback, info, gamma_hi=None, max_doublings=40):
+    def bisect(self, rtol, solver, fallback, info, gamma_hi=None, down=4.0, max_doublings=40):
         """Smallest certified-feasible gamma within relative tolerance ``rtol``.
 
-        Upper bound: ``gamma_hi`` (default 1) doubled until feasible.  A
-        gamma at which the solver fails or returns an uncertified point counts as
-        infeasible, so the result is always backed by a certified (R, S).
+        Bracketing: ``gamma_hi`` (default 1) is multiplied by 1.5, 1.5, then 4
+        until feasible,
+        or, if feasible, divided by ``down`` until infeasible.  Then geometric
+        bisection.  A gamma at which the solver fails
+        or returns an uncertified point counts as infeasible, so the result is
+        always backed by a certified (R, S).  Returns ``(gamma, R, S, lower)``.
         """
         hi = float(gamma_hi or 1.0)
         best = None
-        for _ in range(max_doublings):
+        first = True
+        for i in range(max_doublings):
+            step = 1.5 if i < 2 else 4.0
             ok, R, S, rec = self.feasible(hi, solver, False)
             info["solver_steps"].append(rec)
             if ok:
                 best = (hi, R, S)
                 break
-            hi *= 4.0
+            first = False
+            hi *= step
         if best is None:
             raise InfeasibleError(
                 f"hinfsyn_lmi: the LMIs (3.5.1)-(3.5.3) are infeasible for every gamma up to {hi:.3g} "
                 f"with trace(R) + trace(S) <= rs_bound (scaled coordinates). "
                 "Try a larger rs_bound or check the plant scaling.")
-        lo = 0.0
-        if hi == float(gamma_hi or 1.0):
+        if first:
             # the first guess was feasible: look downwards geometrically
-            g = hi
-            while True:
-                g = g / 4.0
+            g, lo = hi, 0.0
+            while g > 1e-8:
+                g = g / down
                 ok, R, S, rec = self.feasible(g, solver, False)
                 info["solver_steps"].append(rec)
                 if not ok:
                     lo = g
                     break
                 best = (g, R, S)
-                if g < 1e-8:
-                    lo = 0.0
-                    break
         else:
-            lo = hi / 4.0
+            lo = hi / step
         hi = best[0]
         while hi - lo > rtol * hi:
             mid = np.sqrt(lo * hi) if lo > 0 else 0.5 * hi
@@ -364,48 +366,101 @@ class _RSLmis:
         return best[0], best[1], best[2], lo
 
 # --------------------------------------------------------------------------- main entry
+class _Scaled:
+    """Plant data in scaled coordinates: ``x = diag(t) x~``, ``u = diag(su) u~``, ``y = diag(sy) y~``."""
+
+    def __init__(self, pp, t, io_scaling):
+        self.t = t
+        self.A = pp["A"] * t[None, :] / t[:, None]          # T^-1 A T
+        self.B1, B2 = pp["B1"] / t[:, None], pp["B2"] / t[:, None]
+        self.C1, C2 = pp["C1"] * t[None, :], pp["C2"] * t[None, :]
+        D12, D21 = pp["D12"], pp["D21"]
+        if io_scaling:
+            cu = np.linalg.norm(np.vstack([B2, D12]), axis=0)
+            self.su = 1.0 / np.where(cu > 0, cu, 1.0)
+            ry = np.linalg.norm(np.hstack([C2, D21]), axis=1)
+            self.sy = np.where(ry > 0, ry, 1.0)
+        else:
+            self.su, self.sy = np.ones(pp["m2"]), np.ones(pp["p2"])
+        self.B2, self.D12 = B2 * self.su[None, :], D12 * self.su[None, :]
+        self.C2, self.D21 = C2 / self.sy[:, None], D21 / self.sy[:, None]
+        self.D11 = pp["D11"]
+
+    def lmis(self, rs_bound, margin):
+        NR = _null(np.hstack([self.B2.T, self.D12.T]))     # (n+p1) x r1, basis of ker [B2^T D12^T]
+        NS = _null(np.hstack([self.C2, self.D21]))         # (n+m1) x r2, basis of ker [C2 D21]
+        return _RSLmis(self.A, self.B1, self.C1, self.D11, NR, NS, rs_bound, margin)
+
+
 def hinfsyn_lmi(P, nmeas: int, ncon: int, *, gamma: float | None = None, gamma_rtol: float = 1e-3,
                 solver: str = "CLARABEL", solver_fallback: bool = True,
-                state_scaling: str = "balance", io_scaling: bool = True,
+                state_scaling="balance", rs_balancing: bool = True, rs_balancing_rtol: float = 1e-2,
+                io_scaling: bool = True,
                 rs_bound: float = 1e7, lmi_margin: float = 1e-8,
-                center_etas=(1.5, 1.2, 1.05, 1.01, 1.0), reconstruction: str = "congruence",
-                order_tol: float = 1e-6, verify_rtol: float = 1e-6,
-                verify_crosscheck: bool = True) -> HinfSynthesisResult:
-    """gamma-suboptimal H-infinity output-feedback synthesis by LMIs.
+                center_etas=(1.5, 1.1), gamma_backoff=(1, 4, 16, 64),
+                reconstruction: str = "congruence", order_tol: float = 1e-6,
+                verify_rtol: float = 1e-6, verify_crosscheck: bool = True) -> HinfSynthesisResult:
+    """gamma-suboptimal H-infinity output-feedback synthesis by LMIs (Gahinet & Apkarian).
 
     Parameters
     ----------
     P : control.StateSpace
-        Generalized plant, inputs ``[w, u]``, outputs ``[z, y]``.
+        Generalized plant, inputs ``[w, u]``, outputs ``[z, y]``
+        (python-control ``hinfsyn`` convention, controller ``u = K y``).
     nmeas, ncon : int
         Number of measurements (last outputs) and controls (last inputs).
     gamma : float, optional
         Fixed performance level.  ``None`` (default) minimizes gamma.
     gamma_rtol : float
-        Relative slack above the LMI optimum at which the controller is built,
-        ``gamma_1 = gamma_lmi (1 + gamma_rtol)``; ``gamma`` is therefore within
-        ``gamma_rtol`` of the optimum of the (bounded) LMI problem.
+        Relative tolerance of the gamma bisection (default ``1e-3``): on return
+        ``gamma_lmi`` is the smallest *certified* feasible level found and the
+        bisection bracket ``[gamma_lower, gamma_lmi]`` (in ``info``) is narrower
+        than ``gamma_rtol * gamma_lmi``.  The controller is built at
+        ``gamma = gamma_lmi (1 + b gamma_rtol)`` for the first ``b`` of
+        ``gamma_backoff`` that yields a verified controller.
     solver : {"CLARABEL", "SCS"}
-        SDP solver; the other one is tried if it fails and ``solver_fallback``.
-    state_scaling : {"balance", "none"}
-        Diagonal state similarity (SLICOT TB01ID balancing) before synthesis.
+        SDP solver; with ``solver_fallback`` the other one is tried when a
+        non-bisection step fails.
+    state_scaling : {"balance", "none"} or array_like
+        Initial diagonal state similarity ``x = diag(t) x~``: SLICOT TB01ID
+        balancing, none, or a given positive vector ``t``.
+    rs_balancing : bool
+        Two-stage bisection (default True): a coarse bisection (5 %) in the
+        initial coordinates, then the states are rescaled by
+        ``t_i = (R_ii / S_ii)^(1/4)`` so that ``R`` and ``S`` have equal
+        diagonals, and the fine bisection is done in these coordinates.  On
+        problems whose infimum is not attained this matters a lot: the bound
+        ``rs_bound`` then restricts the invariant size of ``(R, S)`` rather than
+        an accident of the realization (manipulator of section 5.4.1: 1.0071
+        without, 0.986 with).
     io_scaling : bool
         Normalize the control and measurement channels (unit-norm columns of
-        ``[B2; D12]`` and rows of ``[C2, D21]``).
+        ``[B2; D12]`` and rows of ``[C2, D21]``); the controller absorbs it.
     rs_bound : float
-        Bound ``R, S <= rs_bound I`` (scaled coordinates).  Needed when the
-        infimum is not attained (imaginary-axis poles/zeros); larger values get
-        closer to the infimum at the price of conditioning.  Default ``1e4``.
-    coupling_eta : float
-        Step-2 coupling ``[[R, eta I], [eta I, S]] >= 0`` (``eta >= 1``; 1 recovers
-        (3.5.3)).  ``eta > 1`` keeps ``I - R S`` well away from singular, i.e. a
-        full-order, well-conditioned ``X_cl``.  Relaxed to 1 automatically if
-        infeasible at ``gamma_1``.
+        Bound ``trace(R) + trace(S) <= rs_bound`` in scaled coordinates (default
+        ``1e7``).  Needed when the LMI infimum is not attained (plant poles or
+        ``P12``/``P21`` zeros on the imaginary axis): there the optimum is only
+        approached as ``R`` or ``S`` grow without bound.  Larger values get
+        closer to the infimum at the price of conditioning.
     lmi_margin : float
-        Strict LMIs are imposed as ``<= -lmi_margin I``.
+        Strict LMIs are imposed as ``<= -lmi_margin I`` in the solver; every
+        accepted point is in addition certified by an eigenvalue check.
+    center_etas : sequence of float
+        Centering: at the controller level, ``min trace(R) + trace(S)`` with the
+        coupling tightened to ``[[R, eta I], [eta I, S]] >= 0`` (``R S - I >=
+        eta^2 - 1``, a well-conditioned ``X_cl``) for the first certified
+        ``eta`` of the list; if none is, the bisection point is used.
+    gamma_backoff : sequence of float
+        Multiples ``b`` of ``gamma_rtol`` tried in turn if the controller built
+        at ``gamma_lmi (1 + b gamma_rtol)`` fails verification.
+    reconstruction : {"congruence", "direct"}
+        Full-order controller from the bounded-real LMI (3.5.4) in the
+        congruence-transformed form (default, well conditioned) or directly in
+        the ``X_cl`` form (3.5.4)-(3.5.8) (always used for reduced order).
     order_tol : float
-        Singular values of ``I - R S`` below ``order_tol * sigma_max`` are
-        dropped (reduced-order controller, ``rank(I - R S) = k < n``).
+        Singular values of ``I - R S`` below ``max(order_tol, 100 eps ||R|| ||S||)``
+        (``I - R S`` is compared with ``I``) are dropped: reduced-order
+        controller of order ``k = rank(I - R S) < n``.
     verify_rtol, verify_crosscheck
         Passed to :func:`~lmicontrol.analysis.verify.verify_controller`.
 
@@ -418,52 +473,39 @@ def hinfsyn_lmi(P, nmeas: int, ncon: int, *, gamma: float | None = None, gamma_r
     NotStabilizableError
         ``(A, B2)`` not stabilizable or ``(C2, A)`` not detectable.
     InfeasibleError
-        The LMIs are infeasible at the requested ``gamma`` (or within ``rs_bound``).
+        The LMIs are infeasible at the requested ``gamma`` (or for every gamma
+        within ``rs_bound``).
     SolverError
         The SDP solvers failed.
     VerificationError
-        The reconstructed controller failed the independent check.
+        No reconstructed controller passed the independent check.
     """
     t_start = time.perf_counter()
     pp = partition_plant(P, nmeas, ncon)
-    n, m1, m2, p1, p2 = pp["n"], pp["m1"], pp["m2"], pp["p1"], pp["p2"]
-    A, B1, B2, C1, C2 = pp["A"], pp["B1"], pp["B2"], pp["C1"], pp["C2"]
-    D11, D12, D21, D22 = pp["D11"], pp["D12"], pp["D21"], pp["D22"]
+    n = pp["n"]
+    A, B1, B2, C1, C2, D22 = pp["A"], pp["B1"], pp["B2"], pp["C1"], pp["C2"], pp["D22"]
     if gamma is not None and not gamma > 0:
         raise ValueError(f"hinfsyn_lmi: gamma must be positive, got {gamma}")
+    if reconstruction not in ("congruence", "direct"):
+        raise ValueError(f"hinfsyn_lmi: unknown reconstruction {reconstruction!r}")
     check_stabilizable_detectable(A, B2, C2)
-    info: dict = {"solver_steps": []}
+    info: dict = {"solver_steps": [], "rs_bound": rs_bound, "lmi_margin": lmi_margin}
 
-    # ---------------------------------------------------------------- scaling
-    if state_scaling == "balance" and n:
+    # ---------------------------------------------------------------- initial scaling
+    if isinstance(state_scaling, str) and state_scaling == "balance" and n:
         t = _balance_states(A, np.hstack([B1, B2]), np.vstack([C1, C2]))
-    elif state_scaling in ("none", None):
+    elif state_scaling is None or (isinstance(state_scaling, str) and state_scaling == "none") or not n:
         t = np.ones(n)
+    elif not isinstance(state_scaling, str):
+        t = np.asarray(state_scaling, float).ravel()
+        if t.shape != (n,) or np.any(t <= 0) or not np.all(np.isfinite(t)):
+            raise ValueError("hinfsyn_lmi: state_scaling vector must be positive, finite, of length n")
     else:
         raise ValueError(f"hinfsyn_lmi: unknown state_scaling {state_scaling!r}")
-    As = A * t[None, :] / t[:, None]          # T^-1 A T
-    B1s, B2s = B1 / t[:, None], B2 / t[:, None]
-    C1s, C2s = C1 * t[None, :], C2 * t[None, :]
-    if io_scaling:
-        cu = np.linalg.norm(np.vstack([B2s, D12]), axis=0)
-        su = 1.0 / np.where(cu > 0, cu, 1.0)
-        ry = np.linalg.norm(np.hstack([C2s, D21]), axis=1)
-        sy = np.where(ry > 0, ry, 1.0)
-    else:
-        su, sy = np.ones(m2), np.ones(p2)
-    # u = Su u~, y = Sy y~  ->  B2 Su, D12 Su, Sy^-1 C2, Sy^-1 D21
-    B2s, D12s = B2s * su[None, :], D12 * su[None, :]
-    C2s, D21s = C2s / sy[:, None], D21 / sy[:, None]
-    info.update(state_scaling=t, u_scaling=su, y_scaling=sy, rs_bound=rs_bound,
-                lmi_margin=lmi_margin)
+    sc = _Scaled(pp, t, io_scaling)
+    lmis = sc.lmis(rs_bound, lmi_margin)
 
-    # ---------------------------------------------------------------- LMIs in R, S
-    NR = _null(np.hstack([B2s.T, D12s.T]))          # (n+p1) x r1
-    NS = _null(np.hstack([C2s, D21s]))              # (n+m1) x r2
-    lmis = _RSLmis(As, B1s, C1s, D11, NR, NS, rs_bound, lmi_margin)
-    In = np.eye(n)
-    gamma_txt = f"gamma = {gamma:.6g}" if gamma is not None else "gamma minimized"
-
+    # ---------------------------------------------------------------- step 1: (R, S)
     if gamma is not None:
         ok, Rv, Sv, rec = lmis.feasible(gamma, solver, solver_fallback)
         info["solver_steps"].append(rec)
@@ -476,91 +518,114 @@ def hinfsyn_lmi(P, nmeas: int, ncon: int, *, gamma: float | None = None, gamma_r
                     "gamma=None to minimize it, or a larger rs_bound.")
             raise SolverError(
                 f"hinfsyn_lmi: at gamma = {gamma:.6g} the solver returned a point (status {rec['status']}) "
-                f"that does not satisfy the LMIs (3.5.1)-(3.5.3) (max eigenvalues {rec['check']}). "
+                f"that does not satisfy the LMIs (3.5.1)-(3.5.3). "
                 "Try the other solver, a larger gamma, or a smaller rs_bound.")
-        gamma_lmi = gamma_1 = float(gamma)
-        chk = rec["check"]
-        cmargin = 0.5 * min(-chk[0], -chk[1])
-        info["center_margin"] = cmargin
-        eta, Rc, Sc = lmis.center(gamma_1, center_etas, solver, solver_fallback, info, margin=cmargin)
-        info["coupling_eta_used"] = eta
-        if eta is not None:
-            Rv, Sv = Rc, Sc
+        gamma_lmi = float(gamma)
+        levels = [gamma_lmi]
     else:
-        gamma_lmi, Rv, Sv, lo = lmis.bisect(gamma_rtol, solver, solver_fallback, info)
+        hi0, down = None, 4.0
+        if rs_balancing and n:
+            gA, RA, SA, loA = lmis.bisect(rs_balancing_rtol, solver, solver_fallback, info)
+            tb = (np.diag(RA) / np.diag(SA)) ** 0.25
+            info["gamma_stage1"] = gA
+            t = t * tb
+            sc = _Scaled(pp, t, io_scaling)
+            lmis = sc.lmis(rs_bound, lmi_margin)
+            hi0, down = gA, 1.05
+        gamma_lmi, Rv, Sv, lo = lmis.bisect(gamma_rtol, solver, solver_fallback, info,
+                                            gamma_hi=hi0, down=down)
         info["gamma_lower"] = lo
-        gamma_1 = gamma_lmi * (1 + gamma_rtol)
-        chk = lmis.check(Rv, Sv, gamma_lmi)
-        cmargin = 0.5 * min(-chk[0], -chk[1])   # the bisection point keeps this margin at gamma_1
-        info["center_margin"] = cmargin
-        eta, Rc, Sc = lmis.center(gamma_1, center_etas, solver, solver_fallback, info, margin=cmargin)
-        info["coupling_eta_used"] = eta
-        if eta is not None:
-            Rv, Sv = Rc, Sc
-        else:
-            gamma_1 = gamma_lmi     # keep the certified bisection point
+        levels = [gamma_lmi * (1 + b * gamma_rtol) for b in gamma_backoff]
+    info["state_scaling"], info["u_scaling"], info["y_scaling"] = sc.t, sc.su, sc.sy
     info["gamma_step1"] = gamma_lmi
-    Rv, Sv = _sym(Rv), _sym(Sv)
+    R0, S0 = _sym(Rv), _sym(Sv)
+    chk = lmis.check(R0, S0, gamma_lmi)
+    cmargin = 0.5 * min(-chk[0], -chk[1])      # the step-1 point keeps this margin at any gamma >= gamma_lmi
+    info["center_margin"] = cmargin
+
+    # ---------------------------------------------------------------- steps 2-4, with back-off
+    failures = []
+    for gamma_1 in levels:
+        eta, Rc, Sc_ = lmis.center(gamma_1, center_etas, solver, solver_fallback, info, margin=cmargin)
+        Rv, Sv = (R0, S0) if eta is None else (_sym(Rc), _sym(Sc_))
+        try:
+            K, k = _reconstruct(sc, pp, Rv, Sv, gamma_1, lmi_margin, order_tol, reconstruction,
+                                solver, solver_fallback, info)
+        except SolverError as exc:
+            failures.append(f"gamma = {gamma_1:.6g}: {exc}")
+            continue
+        ver = verify_controller(P, K, nmeas, ncon, gamma_1, rtol=verify_rtol, crosscheck=verify_crosscheck,
+                                raise_on_failure=False)
+        if ver["ok"]:
+            break
+        failures.append(f"gamma = {gamma_1:.6g}: {ver['message']}")
+    else:
+        raise VerificationError(
+            "hinfsyn_lmi: no reconstructed controller passed verification; attempts: "
+            + " | ".join(failures) + ". Try a larger gamma_rtol, a smaller rs_bound or rs_balancing="
+            + str(not rs_balancing) + ".")
+    info["coupling_eta_used"] = eta
+    info["verification_failures"] = failures
     info["R_eig"] = (float(np.linalg.eigvalsh(Rv).min()), float(np.linalg.eigvalsh(Rv).max()))
     info["S_eig"] = (float(np.linalg.eigvalsh(Sv).min()), float(np.linalg.eigvalsh(Sv).max()))
     info["trace_RS"] = float(np.trace(Rv) + np.trace(Sv))
+    info["R"], info["S"] = Rv, Sv      # scaled coordinates (x = diag(state_scaling) x~)
+    info["verification"] = ver
+    info["time_total"] = time.perf_counter() - t_start
+    return HinfSynthesisResult(controller=K, gamma=gamma_1, gamma_lmi=gamma_lmi, order=k,
+                               verified_norm=ver["verified_norm"],
+                               closed_loop=closed_loop(P, K, nmeas, ncon), info=info)
 
-    # ---------------------------------------------------------------- reconstruction
+
+def _reconstruct(sc, pp, Rv, Sv, gamma_1, lmi_margin, order_tol, reconstruction, solver, fallback, info):
+    """Controller (original coordinates) from a certified (R, S) at level gamma_1; returns (K, order)."""
+    n = pp["n"]
+    In = np.eye(n)
     U, sig, Vt = np.linalg.svd(In - Rv @ Sv)
     # I - R S is compared with I (unit scale); the floor accounts for the rounding of R S
     drop = max(order_tol, 100 * np.finfo(float).eps * np.linalg.norm(Rv, 2) * np.linalg.norm(Sv, 2))
     k = int(np.sum(sig > drop)) if n else 0
     info["order_drop_threshold"] = drop
     info["I_minus_RS_singular_values"] = sig
-    M = U[:, :k] * np.sqrt(sig[:k])[None, :]
-    N = Vt[:k].T * np.sqrt(sig[:k])[None, :]
-    # X_cl [[I, R], [0, M^T]] = [[S, I], [N^T, 0]]   (least squares if k < n)
-    lhs = np.block([[In, Rv], [np.zeros((k, n)), M.T]])          # (n+k) x 2n
-    rhs = np.block([[Sv, In], [N.T, np.zeros((k, n))]])          # (n+k) x 2n
-    Xcl = np.linalg.lstsq(lhs.T, rhs.T, rcond=None)[0].T
-    Xcl = _sym(Xcl)
-    ev = np.linalg.eigvalsh(Xcl)
-    info["Xcl_eig"] = (float(ev.min()), float(ev.max()))
-    if ev.min() <= 0:
-        raise SolverError(f"hinfsyn_lmi: reconstructed X_cl is not positive definite (min eig {ev.min():.3g}) "
-                          f"at {gamma_txt}; the (R, S) point is too close to the boundary of (3.5.3). "
-                          "Try a smaller rs_bound or a larger gamma_rtol.")
-
     if k == n and reconstruction == "congruence":
         # diagonal (R, S)-balancing of the state coordinates: R~ = T^-1 R T^-1, S~ = T S T with
         # R~_ii = S~_ii, which balances the magnitudes of the two halves of the controller LMI
         # (an exact change of coordinates: the same (R, S) point, the same controller).
         tb = (np.diag(Rv) / np.diag(Sv)) ** 0.25
-        info["rs_balancing"] = tb
         Rb, Sb = Rv / tb[:, None] / tb[None, :], Sv * tb[:, None] * tb[None, :]
-        Ab = As * tb[None, :] / tb[:, None]
+        Ab = sc.A * tb[None, :] / tb[:, None]
         Ub, sigb, Vbt = np.linalg.svd(In - Rb @ Sb)
         Mb = Ub * np.sqrt(sigb)[None, :]
         Nb = Vbt.T * np.sqrt(sigb)[None, :]
-        Theta = _solve_theta_congruence(Ab, B1s / tb[:, None], B2s / tb[:, None], C1s * tb[None, :],
-                                        C2s * tb[None, :], D11, D12s, D21s, Rb, Sb, Mb, Nb, gamma_1,
-                                        lmi_margin, solver, solver_fallback, info)
+        Theta = _solve_theta_congruence(Ab, sc.B1 / tb[:, None], sc.B2 / tb[:, None], sc.C1 * tb[None, :],
+                                        sc.C2 * tb[None, :], sc.D11, sc.D12, sc.D21, Rb, Sb, Mb, Nb,
+                                        gamma_1, lmi_margin, solver, fallback, info)
     else:
-        Theta, _, _ = _solve_theta(As, B1s, B2s, C1s, C2s, D11, D12s, D21s, Xcl, k, gamma_1,
-                                   lmi_margin, solver, solver_fallback, info)
+        M = U[:, :k] * np.sqrt(sig[:k])[None, :]
+        N = Vt[:k].T * np.sqrt(sig[:k])[None, :]
+        # X_cl [[I, R], [0, M^T]] = [[S, I], [N^T, 0]]   (least squares if k < n)
+        lhs = np.block([[In, Rv], [np.zeros((k, n)), M.T]])
+        rhs = np.block([[Sv, In], [N.T, np.zeros((k, n))]])
+        Xcl = _sym(np.linalg.lstsq(lhs.T, rhs.T, rcond=None)[0].T)
+        ev = np.linalg.eigvalsh(Xcl)
+        info["Xcl_eig"] = (float(ev.min()), float(ev.max()))
+        if ev.min() <= 0:
+            raise SolverError(f"hinfsyn_lmi: reconstructed X_cl is not positive definite (min eig "
+                              f"{ev.min():.3g}) at gamma = {gamma_1:.6g}; the (R, S) point is too close to "
+                              "the boundary of (3.5.3). Try a smaller rs_bound or a larger gamma_rtol.")
+        Theta, _, _ = _solve_theta(sc.A, sc.B1, sc.B2, sc.C1, sc.C2, sc.D11, sc.D12, sc.D21, Xcl, k,
+                                   gamma_1, lmi_margin, solver, fallback, info)
     AK, BK, CK, DK = Theta[:k, :k], Theta[:k, k:], Theta[k:, :k], Theta[k:, k:]
     # back to original u, y: u = Su u~, y~ = Sy^-1 y
-    BK = BK / sy[None, :]
-    CK = CK * su[:, None]
-    DK = (DK * su[:, None]) / sy[None, :]
+    BK = BK / sc.sy[None, :]
+    CK = CK * sc.su[:, None]
+    DK = (DK * sc.su[:, None]) / sc.sy[None, :]
     K = control.ss(AK, BK, CK, DK) if k else control.ss([], [], [], DK)
+    D22 = pp["D22"]
     if np.any(D22 != 0):
         # synthesized for y0 = y - D22 u: u = K0 (y - D22 u)  ->  K = (I + K0 D22)^-1 K0
         K = control.feedback(K, control.ss([], [], [], D22), sign=-1)
-    info["time_synthesis"] = time.perf_counter() - t_start
-
-    # ---------------------------------------------------------------- verification
-    ver = verify_controller(P, K, nmeas, ncon, gamma_1, rtol=verify_rtol, crosscheck=verify_crosscheck)
-    info["verification"] = ver
-    info["time_total"] = time.perf_counter() - t_start
-    return HinfSynthesisResult(controller=K, gamma=gamma_1, gamma_lmi=gamma_lmi, order=k,
-                               verified_norm=ver["verified_norm"],
-                               closed_loop=closed_loop(P, K, nmeas, ncon), info=info)
+    return K, k
 
 
 def _solve_theta(A, B1, B2, C1, C2, D11, D12, D21, Xcl, k, gamma_1, margin, solver, fallback, info):
