@@ -172,7 +172,7 @@ def _null(M, tol=1e-10):
 
 
 _SOLVER_OPTS = {
-    "CLARABEL": dict(tol_gap_abs=1e-9, tol_gap_rel=1e-9, tol_feas=1e-9, max_iter=150),
+    "CLARABEL": dict(tol_gap_abs=1e-8, tol_gap_rel=1e-8, tol_feas=1e-8, max_iter=100),
     "SCS": dict(eps=1e-7, max_iters=20000),
 }
 
