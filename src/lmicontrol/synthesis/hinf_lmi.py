@@ -1,46 +1,52 @@
 """H-infinity synthesis by linear matrix inequalities (Gahinet & Apkarian 1994), thesis section 3.5.3.
 
-Algorithm
----------
+Algorithm of :func:`hinfsyn_lmi`
+--------------------------------
 1. **Checks.**  ``(A, B2)`` stabilizable and ``(C2, A)`` detectable (PBH test on
-   the eigenvalues with real part >= ``-imag_tol``), else
-   :class:`~lmicontrol.errors.NotStabilizableError`.  A nonzero ``D22`` is
+   an ordered Schur form, so a fast weight pole does not hide a critical mode),
+   else :class:`~lmicontrol.errors.NotStabilizableError`.  ``D22 != 0`` is
    removed by the usual loop transformation and restored at the end.
-2. **Scaling** (none of it changes the closed-loop H-infinity norm):
+2. **Scaling** (none of it changes the closed-loop H-infinity norm): diagonal
+   state similarity ``x = diag(t) x~`` (SLICOT TB01ID balancing, or given);
+   unit-norm control and measurement channels ``u = Su u~``, ``y = Sy y~``
+   (absorbed by the controller).
+3. **gamma, certified bisection.**  The LMIs (3.5.1)-(3.5.3) with the bound
+   ``trace(R) + trace(S) <= rs_bound`` are solved as *feasibility* problems at
+   fixed gamma (a ``cvxpy.Parameter``, compiled once), and every point the solver
+   returns is **certified** by computing the eigenvalues of the three LMIs in
+   numpy; a failed solve or an uncertified point counts as infeasible.  (On the
+   manipulator problem, direct ``min gamma`` SDPs return "optimal" points that
+   violate the constraints -- gamma = 17.5 or 1287 depending on the bound -- so
+   solver statuses are never trusted.)  With ``rs_balancing`` the bisection is
+   done twice: to 1 % in the initial coordinates, then, after rescaling the
+   states so that ``R`` and ``S`` have equal diagonals, to ``gamma_rtol``.
+4. **Centering** at ``gamma_1 = gamma_lmi (1 + b gamma_rtol)``:
+   ``min trace(R) + trace(S)`` with the coupling tightened to
+   ``[[R, eta I], [eta I, S]] >= 0`` and the LMIs held at half the margin of the
+   bisection point (keeps ``I - R S`` away from singular); if no ``eta`` gives a
+   certified point, the bisection point is used.
+5. **Reconstruction.**  ``M N^T = I - R S`` (SVD; singular values below
+   ``max(order_tol, 100 eps ||R|| ||S||)`` dropped -> reduced order ``k < n``),
+   then ``Theta = [[A_K, B_K], [C_K, D_K]]`` from the bounded-real inequality
+   (3.5.4)-(3.5.8) at ``X_cl`` defined by
+   ``[[S, I], [N^T, 0]] = X_cl [[I, R], [0, M^T]]``.  Full order: (3.5.4) is used
+   after the congruence ``diag(Pi, I, I)``, ``Pi = [[R, I], [M^T, 0]]``, in which
+   it is affine in an invertible affine image of ``Theta`` and its projections
+   are exactly (3.5.1)-(3.5.2) (``X_cl``, whose condition number grows like
+   ``||R|| ||S||``, is never inverted); solved by the explicit projection-lemma
+   formula (Skelton-Iwasaki-Grigoriadis) or, if that fails its numerical check,
+   as an SDP in ``Theta``.  Reduced order: (3.5.4) as written, with ``X_cl``.
+6. **Verification.**  The controller, mapped back to the original
+   coordinates, is verified on the *original* plant by
+   :func:`lmicontrol.analysis.verify.verify_controller` (stability, norm <=
+   ``gamma_1 (1 + verify_rtol)``, two norm computations).  If it fails, steps 4-6
+   are repeated at the next back-off level (``gamma_backoff``); if all fail,
+   :class:`~lmicontrol.errors.VerificationError` -- a silently wrong controller
+   is never returned.
 
-   * states: diagonal similarity ``x = T x~`` from SLICOT TB01ID balancing of
-     ``[[A, B], [C, 0]]`` (``state_scaling="balance"``);
-   * controls and measurements: ``u = Su u~``, ``y = Sy y~`` with ``Su``,
-     ``Sy`` diagonal, chosen so that the columns of ``[B2; D12]`` and the rows of
-     ``[C2, D21]`` have unit norm (the controller absorbs them);
-   * the symmetric unknowns ``R``, ``S`` are bounded, ``R <= rs_bound I`` and
-     ``S <= rs_bound I`` in the scaled coordinates.  With plant poles or
-     ``P12``/``P21`` zeros on the imaginary axis the LMI infimum is reached only
-     as ``R`` or ``S`` grow without bound, so the bound is what keeps the
-     problem -- and the reconstructed controller -- numerically sound; it costs a
-     small gap above the infimum (measured, reported in ``info``).
-
-3. **Step 1, gamma minimization.**  ``min gamma`` subject to the LMIs
-   (3.5.1)-(3.5.3), which are jointly linear in ``(R, S, gamma)``; the strict
-   inequalities are imposed with the margin ``lmi_margin``.  The solver
-   tolerance makes ``gamma_lmi`` accurate far beyond ``gamma_rtol``.  If a
-   fixed ``gamma`` is given, step 1 is a feasibility problem instead.
-4. **Step 2, centering.**  At ``gamma_1 = gamma_lmi (1 + gamma_rtol)`` the LMIs
-   are solved again with the coupling tightened to ``[[R, eta I], [eta I, S]] >= 0``
-   (so that ``I - R S`` stays away from singular) while minimizing
-   ``trace(R) + trace(S)`` -- a well-conditioned interior point.
-5. **Reconstruction.**  ``M N^T = I - R S`` from the SVD (singular values below
-   ``order_tol * sigma_max`` are dropped -> reduced order ``k < n``),
-   ``X_cl`` from the linear equation
-   ``[[S, I], [N^T, 0]] = X_cl [[I, R], [0, M^T]]``, then the controller
-   ``Theta = [[A_K, B_K], [C_K, D_K]]`` from the bounded-real LMI (3.5.4)-(3.5.8)
-   ``Psi + Q^T Theta^T P + P^T Theta Q < 0`` solved directly as an LMI in
-   ``Theta`` (at ``gamma_1``, minimizing ``||Theta||_F`` to avoid needlessly
-   large controller gains).
-6. **Verification.**  The controller, mapped back to the original coordinates,
-   is verified on the *original* plant by
-   :func:`lmicontrol.analysis.verify.verify_controller`.  A failed verification
-   raises; a silently wrong controller is never returned.
+Measured (this machine, see ``benchmarks/hinf_results.md``): manipulator of
+section 5.4.1 gamma = 0.988 (Riccati reference on a regularized plant 0.9838,
+thesis 0.9877), 10 states; RTAC of section 6.3 gamma = 0.7358 (thesis 0.735).
 
 Convention: python-control ``hinfsyn`` -- the last ``ncon`` inputs of ``P`` are
 ``u``, the last ``nmeas`` outputs are ``y`` and the controller is
