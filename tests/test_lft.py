@@ -130,3 +130,34 @@ def test_missile_lft_plant_matches_frozen_model():
                                  [e_r, e_u],
                                  [0.0, Gs[1, 0]]])
             np.testing.assert_allclose(Ps, expected, rtol=1e-7, atol=1e-9)
+
+
+# -- RTAC LFT plant (section 6.4): E(p1)^-1 represented exactly ------------------------------
+def test_rtac_lft_plant_matches_descriptor_model():
+    from lmicontrol.lpv_plants import rtac_lft_plant
+    from lmicontrol.models.rtac import RTAC
+
+    dp = rtac_lft_plant()
+    assert dp.block_sizes == [2, 1]                  # p1 repeated (E is rank-2 in p1), p2 scalar
+    P = dp.plant
+    assert (P.nstates, P.ninputs, P.noutputs) == (6, 3 + 4, 3 + 4)
+    model = RTAC()
+    W3 = control.tf([1.0, 10.0], [8.0, 0.8])         # W3 = ((8 (s + 0.1)) / (s + 10))^-1
+    rng = np.random.default_rng(1)
+    for theta in np.vstack([dp.lft.box.normalized_corners(), rng.uniform(-1, 1, (3, 2))]):
+        p1, p2 = dp.lft.box.denormalize(theta)
+        E, A, B = model.descriptor_matrices(p1, p2)
+        G = control.ss(np.linalg.solve(E, A), np.linalg.solve(E, B),
+                       np.hstack([np.eye(2), np.zeros((2, 2))]), np.zeros((2, 2)))   # [F, N] -> [theta, z]
+        Pf = upper_lft(P, theta_matrix(theta, dp.block_sizes), dp.lft.r)         # [d, n1, n2, N]
+        for s in (0.2j, 3j, 11j, 40j):
+            Gs = np.asarray(G(s)).reshape(2, 2)
+            Ps = np.asarray(Pf(s)).reshape(4, 4)
+            w3 = W3(s)
+            expected = np.zeros((4, 4), complex)
+            expected[0:2, 0] = w3 * Gs[:, 0]
+            expected[0:2, 3] = w3 * Gs[:, 1]
+            expected[2:4, 0] = Gs[:, 0]
+            expected[2:4, 3] = Gs[:, 1]
+            expected[2, 1] = expected[3, 2] = 1e-3       # Wn = 1 / 1000
+            np.testing.assert_allclose(Ps, expected, rtol=1e-6, atol=1e-9)

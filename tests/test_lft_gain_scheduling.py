@@ -205,3 +205,18 @@ def test_missile_controller_scheduled_in_physical_parameters(missile, missile_re
     theta = missile.lft.box.normalize(p)
     cl = closed_loop(missile.lft.frozen(p), missile_result.scheduled(theta), 2, 1)
     assert hinf_norm(cl)[0] <= missile_result.gamma
+
+
+# -- RTAC (section 6.4) --------------------------------------------------------------------------
+def test_rtac_thesis_form_certificate_does_not_cover_box():
+    """Thesis form at gamma > 1 certifies only ||Theta|| <= 1/gamma; verification must catch it.
+
+    Measured: gamma_lmi = 4.45 (thesis reports 2.9 with its own interconnection); at
+    1.5 gamma_lmi the controller destabilizes the corner p1 = 0.1, p2 = -20.
+    """
+    from lmicontrol.lpv_plants import rtac_lft_plant
+
+    dp = rtac_lft_plant()
+    with pytest.raises(VerificationError, match=r"frozen theta = \[-1\.0, -1\.0\]"):
+        lft_gain_scheduled_hinf(dp.plant, dp.block_sizes, dp.nmeas, dp.ncon, scaling_form="thesis",
+                                gamma_backoff=1.5, n_random=20)

@@ -174,5 +174,99 @@ def missile_lft_plant(z_alpha_bounds=(0.5, 4.0), m_alpha_bounds=(0.0, 106.0),
                                 "recommended_options": {"frequency_scale": 100.0}})
 
 
-def rtac_lft_plant(*args, **kwargs):  # pragma: no cover - placeholder replaced below
-    raise NotImplementedError("rtac_lft_plant: not implemented yet")
+def rtac_lft_plant(params=None, p1_bounds=(0.1, 1.0), p2_bounds=(-20.0, 20.0),
+                   w3_inverse_num=(8.0, 0.8), w3_inverse_den=(1.0, 10.0), wn_inverse=1000.0,
+                   balance_weights: bool = True) -> LPVDesignPlant:
+    """LFT augmented plant of the RTAC gain-scheduled design (section 6.4).
+
+    Model (6.2.3): ``E(p1) x_dot = A(p2) x + B [F; N]``, ``x = [theta, z, theta_dot, z_dot]``,
+    ``p1 = cos(theta)`` in ``[0.1, 1]``, ``p2 = theta_dot sin(theta)`` in ``[-20, 20]``
+    (Table 6.2).  ``p1`` enters ``E`` through ``[[0, m e], [m e, 0]]`` (rank 2), so
+    ``E(p1)^-1`` is represented exactly with a repeated block ``theta_1 I_2`` and a
+    nonzero ``D_theta_theta`` (:func:`lmicontrol.lft.affine_to_lft`); ``p2`` enters
+    one entry of ``A`` (scalar block).  Theta = blockdiag(theta_1 I_2, theta_2).
+
+    Interconnection (reading of the missing Figures 6.8-6.9, see the report):
+    exogenous inputs ``w = [d, n_theta, n_z]`` (``d = F`` the disturbance force,
+    ``n`` measurement noise), errors ``z = [W3 theta, W3 z]``, measurements
+    ``y = [theta + Wn n_theta, z + Wn n_z]``, control ``u = N``.
+
+    Parameters
+    ----------
+    params : RTACParameters, optional
+        Table 6.1 by default.
+    p1_bounds, p2_bounds : (float, float)
+        Table 6.2.
+    w3_inverse_num, w3_inverse_den : sequence of float
+        ``W3^-1 = 8 (s + 0.1) / (s + 10)`` (section 6.4.1).
+    wn_inverse : float
+        ``Wn^-1 = 1000`` (section 6.4.1), i.e. noise gain ``Wn = 1e-3``.
+    balance_weights : bool
+
+    Returns
+    -------
+    LPVDesignPlant
+        States ``[theta, z, theta_dot, z_dot, x_W3theta, x_W3z]``; ``nmeas = 2``, ``ncon = 1``.
+    """
+    from .models.rtac import RTAC
+
+    model = RTAC(params)
+    E0, A0, B = model.descriptor_matrices(0.0, 0.0)
+    E1 = model.descriptor_matrices(1.0, 0.0)[0] - E0
+    A2 = model.descriptor_matrices(0.0, 1.0)[1] - A0
+    n = 4
+    C = np.hstack([np.eye(2), np.zeros((2, 2))])
+    M0 = np.block([[A0, B], [C, np.zeros((2, 2))]])
+    M_p2 = np.zeros_like(M0)
+    M_p2[:n, :n] = A2
+    box = ParameterBox(("p1", "p2"), (p1_bounds[0], p2_bounds[0]), (p1_bounds[1], p2_bounds[1]))
+    affine = AffineParameterDependentSystem(M0, [np.zeros_like(M0), M_p2], n, box, E0,
+                                            [E1, np.zeros((n, n))], input_names=["F", "N"],
+                                            output_names=["theta", "z"])
+    open_loop = affine_to_lft(affine)
+    A, Bl, Cl, Dl = _abcd(open_loop.plant)
+    r = open_loop.r
+    if not wn_inverse > 0:
+        raise ConfigError("wn_inverse must be > 0")
+    wn = 1.0 / float(wn_inverse)
+    # W3 = (W3^-1)^-1, one copy per output.
+    a3, b3, c3, d3 = _weight_ss(w3_inverse_den, w3_inverse_num, "W3", balance_weights)
+    n3 = a3.shape[0]
+    nw = 2 * n3
+    ntot = n + nw
+    # Columns: [x (4), x_W3 (2 n3), w_theta (r), d, n_theta, n_z, N]
+    ncol = ntot + r + 4
+    def rows(k):
+        return np.zeros((k, ncol))
+    x_rows = rows(n); x_rows[:, :n] = np.eye(n)
+    # open-loop signals in terms of the columns
+    def ol(Crow, Drow):
+        out = rows(Crow.shape[0])
+        out[:, :n] = Crow
+        out[:, ntot:ntot + r] = Drow[:, :r]
+        out[:, ntot + r] = Drow[:, r]          # F = d
+        out[:, ntot + r + 3] = Drow[:, r + 1]  # N
+        return out
+    dx = ol(A, Bl)
+    z_th = ol(Cl[:r], Dl[:r])
+    y_ol = ol(Cl[r:], Dl[r:])                   # [theta, z]
+    dW, zW = [], []
+    for j in range(2):
+        xw = rows(n3); xw[:, n + j * n3:n + (j + 1) * n3] = np.eye(n3)
+        dW.append(a3 @ xw + b3 @ y_ol[j:j + 1])
+        zW.append(c3 @ xw + d3 @ y_ol[j:j + 1])
+    noise = rows(2); noise[0, ntot + r + 1] = wn; noise[1, ntot + r + 2] = wn
+    y = y_ol + noise
+    dyn = np.vstack([dx] + dW)
+    out = np.vstack([z_th] + zW + [y])
+    P = control.ss(dyn[:, :ntot], dyn[:, ntot:], out[:, :ntot], out[:, ntot:],
+                   inputs=[f"w_theta[{j}]" for j in range(r)] + ["d", "n_theta", "n_z", "N"],
+                   outputs=[f"z_theta[{j}]" for j in range(r)] + ["z1", "z2", "y_theta", "y_z"],
+                   states=["theta", "z", "theta_dot", "z_dot"] + [f"xW3[{j}]" for j in range(nw)])
+    lft = LFTPlant(P, list(open_loop.block_sizes), box)
+    return LPVDesignPlant(lft=lft, nmeas=2, ncon=1, open_loop=open_loop,
+                          info={"w": ["d = F", "n_theta", "n_z"], "z": ["W3 theta", "W3 z"],
+                                "y": ["theta + Wn n_theta", "z + Wn n_z"], "u": ["N"],
+                                "balanced_weights": bool(balance_weights),
+                                "section": "6.4, (6.2.3), Tables 6.1-6.2",
+                                "recommended_options": {"scaling_form": "unit"}})

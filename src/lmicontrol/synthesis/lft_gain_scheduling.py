@@ -155,6 +155,10 @@ class LFTSynthesisOptions:
     omega_norm_bound : float
     solver : str
         cvxpy solver name (``"CLARABEL"`` or ``"SCS"``).
+    fallback_solver : str or None
+        Tried when ``solver`` raises or returns no solution.  Off by default:
+        on the RTAC data Clarabel fails in the unit form and SCS then takes
+        about a minute and returns points that fail the numpy check.
     n_random : int
         Random frozen Theta for the verification (in addition to the corners).
     seed : int
@@ -190,6 +194,7 @@ class LFTSynthesisOptions:
     omega_margin_fraction: float = 0.5
     omega_norm_bound: float | None = None
     solver: str = "CLARABEL"
+    fallback_solver: str | None = None
     n_random: int = 200
     seed: int = 0
     verify_rtol: float = 1e-6
@@ -330,15 +335,27 @@ def _frequency_scale(A, option):
     return float(option)
 
 
-def _solve(problem, solver):
-    """Solve a cvxpy problem; returns its status (inaccuracy warnings are reported via the status)."""
-    try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", UserWarning)
-            problem.solve(solver=solver)
-    except cp.error.SolverError as exc:
-        return "solver_error:" + str(exc)[:120]
-    return problem.status
+def _solve(problem, solver, fallback=None):
+    """Solve a cvxpy problem; returns its status.
+
+    Inaccuracy warnings are reported through the status.  If ``solver`` fails
+    (raises, or returns no solution), ``fallback`` is tried.
+    """
+    status = "not solved"
+    for name in (solver, fallback):
+        if name is None:
+            continue
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", UserWarning)
+                problem.solve(solver=name)
+            status = problem.status
+        except cp.error.SolverError as exc:
+            status = f"solver_error ({name}): " + str(exc)[:80]
+            continue
+        if status in ("optimal", "optimal_inaccurate", "infeasible", "unbounded"):
+            return status
+    return status
 
 
 # --------------------------------------------------------------------------------------
@@ -438,7 +455,7 @@ class _CharacterizationLMIs:
         """
         v, cons = self.build(gamma)
         prob = cp.Problem(cp.Minimize(0), cons)
-        status = _solve(prob, self.opt.solver)
+        status = _solve(prob, self.opt.solver, self.opt.fallback_solver)
         if status not in ("optimal", "optimal_inaccurate"):
             return False, None, status
         vals = self._values(v)
@@ -455,7 +472,7 @@ class _CharacterizationLMIs:
         else:
             objective = v_k["kappa"]
         prob_k = cp.Problem(cp.Minimize(objective), cons_k)
-        status_k = _solve(prob_k, self.opt.solver)
+        status_k = _solve(prob_k, self.opt.solver, self.opt.fallback_solver)
         if status_k in ("optimal", "optimal_inaccurate") and v_k["kappa"].value is not None:
             vals_k = self._values(v_k)
             if self.check(vals_k, gamma, strict=True)[0]:
@@ -476,7 +493,7 @@ class _CharacterizationLMIs:
         else:
             cons_t.append(v_t["kappa"] <= self.opt.kappa_relax * vals["kappa"])
         prob_t = cp.Problem(cp.Maximize(t), cons_t)
-        status_t = _solve(prob_t, self.opt.solver)
+        status_t = _solve(prob_t, self.opt.solver, self.opt.fallback_solver)
         if status_t in ("optimal", "optimal_inaccurate") and t.value is not None and t.value > 0:
             vals_t = self._values(v_t)
             if self.check(vals_t, gamma, strict=True)[0]:
@@ -748,7 +765,7 @@ def _reconstruct_congruence(parts, block_sizes, vals, gamma, options, info):
         if options.omega_norm_bound is not None:
             cons.append(cp.sigma_max(Thv) <= options.omega_norm_bound * scale)
         prob = cp.Problem(cp.Minimize(t), cons)
-        status = _solve(prob, options.solver)
+        status = _solve(prob, options.solver, options.fallback_solver)
         info["theta_sdp_t"] = None if t.value is None else float(t.value)
         if Thv.value is None:
             raise SolverError(f"reconstruction: congruence-form controller LMI not solved ({status}); "
@@ -868,7 +885,7 @@ def _reconstruct_xcl(parts, block_sizes, vals, gamma, options: LFTSynthesisOptio
     if options.omega_norm_bound is not None:
         cons.append(cp.sigma_max(Omt) <= options.omega_norm_bound)
     prob = cp.Problem(cp.Minimize(t), cons)
-    status = _solve(prob, options.solver)
+    status = _solve(prob, options.solver, options.fallback_solver)
     if status not in ("optimal", "optimal_inaccurate") or t.value is None:
         raise SolverError(f"reconstruction: Omega LMI (4.3.21) solver status {status}")
     t_best = float(t.value)
@@ -882,7 +899,7 @@ def _reconstruct_xcl(parts, block_sizes, vals, gamma, options: LFTSynthesisOptio
     rho = cp.Variable(name="rho")
     target = options.omega_margin_fraction * t_best
     prob2 = cp.Problem(cp.Minimize(rho), [_sym(F) << target * np.eye(dim), cp.sigma_max(Omt) <= rho])
-    status2 = _solve(prob2, options.solver)
+    status2 = _solve(prob2, options.solver, options.fallback_solver)
     Omt_val = Omt.value if (status2 in ("optimal", "optimal_inaccurate") and Omt.value is not None) \
         else Omt_best
     def to_omega(Ot):
@@ -1113,15 +1130,20 @@ def lft_gain_scheduled_hinf(P, block_sizes, nmeas: int, ncon: int, gamma: float 
 
 
 def _minimize_gamma(lmis: _CharacterizationLMIs, opt: LFTSynthesisOptions, info) -> float:
-    """Optimal gamma of (4.3.9)-(4.3.12): bisection (thesis form) or one SDP (unit form)."""
+    """Optimal gamma of (4.3.9)-(4.3.12): bisection (thesis form) or one SDP (unit form).
+
+    In the unit form gamma enters linearly; the SDP optimum is confirmed by the
+    fixed-gamma problem, and the bisection is the fallback when the SDP fails.
+    """
+    g = None
     if opt.scaling_form == "unit":
         v, cons = lmis.build(None, gamma_is_variable=True)
         prob = cp.Problem(cp.Minimize(v["gamma"]), cons)
-        status = _solve(prob, opt.solver)
-        if status not in ("optimal", "optimal_inaccurate"):
-            raise InfeasibleError(f"LFT gain scheduling: gamma minimization failed ({status}); the "
-                                  "plant may not be stabilizable by a gain-scheduled controller")
-        g = float(v["gamma"].value)
+        status = _solve(prob, opt.solver, opt.fallback_solver)
+        g = float(v["gamma"].value) if (status in ("optimal", "optimal_inaccurate")
+                                         and v["gamma"].value is not None) else None
+        info["gamma_sdp_status"] = status
+    if opt.scaling_form == "unit" and g is not None:
         # Confirm with the fixed-gamma problem (strictness margins included); step up if needed,
         # else fall back on the bisection.
         for _ in range(5):
