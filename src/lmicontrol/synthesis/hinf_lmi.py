@@ -320,20 +320,23 @@ class _RSLmis:
                     return eta, self.R.value, self.S.value
         return None, None, None
 
-    def bisect(self, rtol, solver, fallback, info, gamma_hi=None, down=4.0, max_doublings=40):
+    def bisect(self, rtol, solver, fallback, info, gamma_hi=None, down=4.0, start=None, max_doublings=40):
         """Smallest certified-feasible gamma within relative tolerance ``rtol``.
 
         Bracketing: ``gamma_hi`` (default 1) is multiplied by 1.5, 1.5, then 4
         until feasible,
         or, if feasible, divided by ``down`` until infeasible.  Then geometric
-        bisection.  A gamma at which the solver fails
+        bisection.  ``start = (R, S)``: a point known to be feasible at
+        ``gamma_hi`` (re-certified here, without a solve).  A gamma at which the solver fails
         or returns an uncertified point counts as infeasible, so the result is
         always backed by a certified (R, S).  Returns ``(gamma, R, S, lower)``.
         """
         hi = float(gamma_hi or 1.0)
         best = None
         first = True
-        for i in range(max_doublings):
+        if start is not None and max(self.check(start[0], start[1], hi)) < 0:
+            best = (hi, start[0], start[1])
+        for i in range(0 if best else max_doublings):
             step = 1.5 if i < 2 else 4.0
             ok, R, S, rec = self.feasible(hi, solver, False)
             info["solver_steps"].append(rec)
@@ -403,7 +406,7 @@ def hinfsyn_lmi(P, nmeas: int, ncon: int, *, gamma: float | None = None, gamma_r
                 state_scaling="balance", rs_balancing: bool = True, rs_balancing_rtol: float = 1e-2,
                 io_scaling: bool = True,
                 rs_bound: float = 1e7, lmi_margin: float = 1e-8,
-                center_etas=(1.5, 1.1), gamma_backoff=(1, 4, 16, 64),
+                center_etas=(1.5,), gamma_backoff=(1, 4, 16, 64),
                 reconstruction: str = "congruence", order_tol: float = 1e-6,
                 verify_rtol: float = 1e-6, verify_crosscheck: bool = True) -> HinfSynthesisResult:
     """gamma-suboptimal H-infinity output-feedback synthesis by LMIs (Gahinet & Apkarian).
@@ -529,7 +532,7 @@ def hinfsyn_lmi(P, nmeas: int, ncon: int, *, gamma: float | None = None, gamma_r
         gamma_lmi = float(gamma)
         levels = [gamma_lmi]
     else:
-        hi0, down = None, 4.0
+        hi0, down, start = None, 4.0, None
         if rs_balancing and n:
             gA, RA, SA, loA = lmis.bisect(rs_balancing_rtol, solver, solver_fallback, info)
             tb = (np.diag(RA) / np.diag(SA)) ** 0.25
@@ -538,8 +541,10 @@ def hinfsyn_lmi(P, nmeas: int, ncon: int, *, gamma: float | None = None, gamma_r
             sc = _Scaled(pp, t, io_scaling)
             lmis = sc.lmis(rs_bound, lmi_margin)
             hi0, down = gA, 1.05
+            # the stage-1 point in the new coordinates (certified again inside bisect)
+            start = (RA / tb[:, None] / tb[None, :], SA * tb[:, None] * tb[None, :])
         gamma_lmi, Rv, Sv, lo = lmis.bisect(gamma_rtol, solver, solver_fallback, info,
-                                            gamma_hi=hi0, down=down)
+                                            gamma_hi=hi0, down=down, start=start)
         info["gamma_lower"] = lo
         levels = [gamma_lmi * (1 + b * gamma_rtol) for b in gamma_backoff]
     info["state_scaling"], info["u_scaling"], info["y_scaling"] = sc.t, sc.su, sc.sy
