@@ -166,3 +166,15 @@ def test_shift_imaginary_axis_modes_moves_only_critical_eigenvalues():
     A2, k = shift_imaginary_axis_modes(A, 1e-2)
     assert k == 2
     np.testing.assert_allclose(np.sort(np.linalg.eigvals(A2).real), [-3.0, -1e-2, -1e-2], atol=1e-7)
+
+
+def test_direct_reconstruction_matches_congruence_form(rtac_result):
+    # (3.5.4) solved as written (X_cl form) gives an equally verified controller
+    P, s, r = rtac_result
+    rd = hinfsyn_lmi(P, s["n_y"], s["n_u"], reconstruction="direct")
+    assert rd.order == 6
+    assert rd.gamma == pytest.approx(r.gamma, rel=1e-9)
+    assert rd.verified_norm <= rd.gamma * (1 + 1e-6)
+    Pr = regular_plant(0)
+    rr = hinfsyn_lmi(Pr, 1, 1, reconstruction="direct")
+    assert rr.verified_norm <= rr.gamma * (1 + 1e-6)
