@@ -31,18 +31,38 @@ uses ``-L`` and ``-L^-1`` on the theta channels and gamma only on the
 performance channel, which certifies ``||T|| < gamma`` for ``||Theta(t)|| <= 1``
 whatever gamma; gamma then enters linearly and is minimized in one SDP.
 
-Numerical safeguards (all options of :class:`LFTSynthesisOptions`, measured on
-the missile, whose data span 0.2 to 1e4 rad/s):
+Numerical safeguards (all options of :class:`LFTSynthesisOptions`).  The
+missile (chapter 7) is badly conditioned at the optimum: its weights span 0.2
+to 1e4 rad/s and the corner ``M_alpha = 0`` puts a plant pole at s = 0, so the
+infimum of (4.3.9)-(4.3.12) is approached only as ``R, S`` grow.  What the
+missile needs (each measured to be necessary, see ``benchmarks/lft_results.md``):
 
-* ``frequency_scale``: time scaling ``s -> s / omega_s`` of the plant, undone on
-  the controller;
-* ``bound_variables``: at the final gamma, minimize a bound ``kappa`` with
-  ``R, S, L3, J3 <= kappa I`` (keeps ``I - R S`` and ``X_cl`` away from
-  singularity);
-* ``L2 = I`` and ``L1 = (L3 - J3^-1)^-1`` so that ``L`` commutes with the
-  structure (the thesis's ``L2 = U^T`` from an SVD does not, for repeated blocks);
-* symmetric split ``M = U Sigma^1/2``, ``N = V Sigma^1/2``;
-* the Omega LMI solved after the congruence ``diag(X_cl^-1/2, I, I)``.
+* ``frequency_scale``: time scaling ``s -> s / omega_s`` of the plant (100 for
+  the missile), undone on the controller;
+* ``gamma_backoff``: the controller is built at ``1.1 gamma_lmi``, and
+  ``reconstruction_split`` computes ``(R, S, L3, J3)`` at
+  ``gamma_lmi 1.1^0.5`` so that the controller LMI has a margin;
+* ``decay_fraction``: that last solve uses ``A + alpha I`` (margin in the
+  directions where gamma does not enter);
+* ``centering="trace"``: ``min trace(R) + trace(S)`` with the coupling tightened
+  to ``[[R, beta I], [beta I, S]] >= 0`` (``coupling_beta``) -- a bound
+  ``kappa`` on ``R, S, L3, J3`` (``centering="kappa"``) leaves every variable
+  free below the bound and fails;
+* ``rebalance_iterations``: the plant is put in coordinates where a solution is
+  balanced (``R = S``, ``L3 = J3``; state similarity and theta-channel
+  transformations commuting with Theta, neither changing the problem);
+* ``scaling_completion="balanced"``: ``L1 = L3``, ``L2 = L3^1/2 (L3 - J3^-1)^1/2``
+  in (4.3.18) (``"identity"``: ``L2 = I``, ``L1 = (L3 - J3^-1)^-1``, nearly
+  singular ``L`` when ``L3 J3 >> 1``); both commute with the structure, unlike
+  the thesis's ``L2 = U^T`` from an SVD for repeated blocks;
+* symmetric split ``M = U Sigma^1/2``, ``N = V Sigma^1/2`` of ``I - R S``;
+* the Omega LMI (4.3.21) solved after the congruence ``diag(X_cl^-1/2, I, I)``
+  and a QR normalization of its outer factors (``reconstruction="x_cl"``); the
+  alternative ``reconstruction="congruence"`` (change of variables, no
+  ``X_cl``) works on small problems but not on the missile.
+
+The thesis's code assumes as many exogenous inputs as errors (``m1 = p1``);
+the scaled bounded-real lemma used here does not (the missile has m1 = 1, p1 = 2).
 """
 from __future__ import annotations
 
@@ -88,9 +108,13 @@ class LFTSynthesisOptions:
         takes the geometric mean of the smallest and largest nonzero eigenvalue
         moduli of ``A``.
     bound_variables : bool
-        Minimize ``kappa`` with ``R, S, L3, J3 <= kappa I`` at the final gamma.
+        Compute the centred (well-conditioned) solution at the final gamma
+        (see ``centering``); False keeps the first feasible point.
     kappa_max : float
-        Hard bound on ``kappa`` during the bisection (keeps the SDPs bounded).
+        Hard bound ``R, S, L3, J3 <= kappa_max I`` in every solve, bisection
+        included (keeps the SDPs bounded).  ``gamma_lmi`` depends on it when the
+        infimum needs unbounded ``R, S`` (missile: 0.309 at 1e9, 0.303 at 1e6,
+        ~0.5 at 1e4 -- the solver is less reliable at 1e9).
     reconstruction_split : float
         ``(R, S, L3, J3)`` for the reconstruction are computed at
         ``gamma_rs = gamma / gamma_backoff ** reconstruction_split`` and the
@@ -152,7 +176,9 @@ class LFTSynthesisOptions:
         The Omega LMI is solved in two steps: the best margin ``t*`` (most
         negative largest eigenvalue) under ``||Omega|| <= omega_norm_bound``,
         then the smallest ``||Omega||`` keeping ``omega_margin_fraction * t*``.
-    omega_norm_bound : float
+    omega_norm_bound : float or None
+        Bound on the (normalized) controller data in the Omega LMI; None (default):
+        none -- a bound of 1e6 made the missile's Omega LMI infeasible.
     solver : str
         cvxpy solver name (``"CLARABEL"`` or ``"SCS"``).
     fallback_solver : str or None
