@@ -82,8 +82,9 @@ class HinfSynthesisResult:
         and checked by :func:`~lmicontrol.analysis.verify.verify_controller`
         (``verified_norm <= gamma (1 + verify_rtol)``).
     gamma_lmi : float
-        Optimum of step 1 (the LMIs (3.5.1)-(3.5.3) with the ``rs_bound`` bound),
-        or the fixed ``gamma`` requested.
+        Smallest certified-feasible level of the bisection on (3.5.1)-(3.5.3)
+        (with the ``rs_bound`` bound), or the fixed ``gamma`` requested.
+        ``info["gamma_lower"]`` is the largest level found infeasible.
     order : int
         Controller order ``k``.
     verified_norm : float
@@ -91,8 +92,14 @@ class HinfSynthesisResult:
     closed_loop : control.StateSpace
         ``F_l(P, K)`` on the original plant, state ``[x_P; x_K]``.
     info : dict
-        Solver names, statuses, times, the scalings and bounds used, the
-        conditioning of ``X_cl`` and the verification dict.
+        ``solver_steps`` (one record per SDP solve: step, solver, status, time,
+        certificate), ``state_scaling``/``u_scaling``/``y_scaling``,
+        ``rs_bound``, ``gamma_stage1``, ``gamma_lower``, ``R``/``S`` (scaled
+        coordinates) and their eigenvalue ranges, ``trace_RS``,
+        ``I_minus_RS_singular_values``, ``coupling_eta_used``,
+        ``verification_failures`` (back-off history), ``verification`` (the
+        :func:`~lmicontrol.analysis.verify.verify_controller` dict) and
+        ``time_total``.
     """
 
     controller: control.StateSpace
@@ -640,7 +647,12 @@ def _reconstruct(sc, pp, Rv, Sv, gamma_1, lmi_margin, order_tol, reconstruction,
 
 
 def _solve_theta(A, B1, B2, C1, C2, D11, D12, D21, Xcl, k, gamma_1, margin, solver, fallback, info):
-    """Solve the bounded-real LMI (3.5.4) for Theta at fixed X_cl and gamma_1 (min ||Theta||_F)."""
+    """Solve the bounded-real LMI (3.5.4)-(3.5.8) as written, for Theta at fixed X_cl and gamma_1.
+
+    Explicit projection-lemma formula on the equilibrated LMI first (after the
+    congruence ``diag(T, I, I)``, ``T^T X_cl T = I``), then the SDP in Theta.
+    Used for reduced order and with ``reconstruction="direct"``.
+    """
     n, m1, m2, p1, p2 = A.shape[0], B1.shape[1], B2.shape[1], C1.shape[0], C2.shape[0]
     nk = n + k
     A0 = np.block([[A, np.zeros((n, k))], [np.zeros((k, n)), np.zeros((k, k))]])

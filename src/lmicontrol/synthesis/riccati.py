@@ -29,7 +29,7 @@ import numpy as np
 import scipy.linalg as sla
 import control
 
-from ..errors import SolverError, SynthesisError
+from ..errors import SolverError
 from ..analysis.verify import closed_loop, verify_controller
 from .hinf_lmi import HinfSynthesisResult
 
