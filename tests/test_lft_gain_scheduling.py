@@ -220,3 +220,11 @@ def test_rtac_thesis_form_certificate_does_not_cover_box():
     with pytest.raises(VerificationError, match=r"frozen theta = \[-1\.0, -1\.0\]"):
         lft_gain_scheduled_hinf(dp.plant, dp.block_sizes, dp.nmeas, dp.ncon, scaling_form="thesis",
                                 gamma_backoff=1.5, n_random=20)
+
+
+def test_io_scaling_leaves_the_problem_unchanged(spring, spring_unit):
+    """Control/measurement/theta-channel scalings are undone on the controller."""
+    res = lft_gain_scheduled_hinf(spring.plant, spring.block_sizes, 1, 1, scaling_form="unit",
+                                  io_scaling=True, n_random=50)
+    assert res.gamma_lmi == pytest.approx(spring_unit.gamma_lmi, rel=5e-3)
+    assert res.frozen_worst_norm <= res.gamma * (1 + 1e-6)

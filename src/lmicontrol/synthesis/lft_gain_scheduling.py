@@ -107,6 +107,9 @@ class LFTSynthesisOptions:
         ``omega_s`` of the time scaling ``s -> s / omega_s`` (1: none).  ``"auto"``
         takes the geometric mean of the smallest and largest nonzero eigenvalue
         moduli of ``A``.
+    io_scaling : bool
+        Diagonal scaling of controls, measurements and theta channels before
+        the LMIs (:func:`_io_scaled_plant`), undone on the controller.
     bound_variables : bool
         Compute the centred (well-conditioned) solution at the final gamma
         (see ``centering``); False keeps the first feasible point.
@@ -201,6 +204,7 @@ class LFTSynthesisOptions:
     gamma_upper: float = 1.0
     gamma_max: float = 1e6
     frequency_scale: float | str = 1.0
+    io_scaling: bool = False
     bound_variables: bool = True
     kappa_max: float = 1e9
     lmi_margin: float = 1e-7
@@ -351,6 +355,38 @@ def _blkdiag(*mats):
     for i, Mi in enumerate(mats):
         rows.append([Mi if i == j else np.zeros((sizes[i][0], sizes[j][1])) for j in range(len(mats))])
     return cp.bmat(rows)
+
+
+def _io_scaled_plant(P, block_sizes, nmeas, ncon):
+    """Diagonal scalings that leave every frozen closed loop unchanged (hand-written).
+
+    * controls ``u = Su u~``: unit column norms of ``[B2; D_theta2; D12]``;
+    * measurements ``y~ = Sy y``: unit row norms of ``[C2, D_2theta, D21]``;
+    * theta channels ``w~ = d w``, ``z~ = d z`` (one scalar per block, commutes with
+      Theta): ``||B_theta,i|| = ||C_theta,i||`` after scaling.
+
+    Returns the scaled plant and ``(Su, Sy)`` (diagonals), to be undone on the controller.
+    """
+    A, B, C, D = _abcd(P)
+    m, p = B.shape[1], C.shape[0]
+    r = int(sum(block_sizes))
+    cols = np.vstack([B[:, m - ncon:], D[:, m - ncon:]])
+    u_scale = 1.0 / np.maximum(np.linalg.norm(cols, axis=0), 1e-300)
+    rows = np.hstack([C[p - nmeas:], D[p - nmeas:]])
+    y_scale = 1.0 / np.maximum(np.linalg.norm(rows, axis=1), 1e-300)
+    d = np.ones(r)
+    k = 0
+    for ri in block_sizes:
+        sl = slice(k, k + ri)
+        nb = np.linalg.norm(np.vstack([B[:, sl], D[r:, sl]]))
+        nc = np.linalg.norm(np.hstack([C[sl], D[sl, r:]]))
+        if nb > 0 and nc > 0:
+            d[sl] = np.sqrt(nb / nc)
+        k += ri
+    in_s = np.concatenate([1.0 / d, np.ones(m - r - ncon), u_scale])     # w = d^-1 w~, u = Su u~
+    out_s = np.concatenate([d, np.ones(p - r - nmeas), y_scale])         # z~ = d z,  y~ = Sy y
+    return (control.ss(A, B * in_s[None, :], out_s[:, None] * C, out_s[:, None] * D * in_s[None, :]),
+            u_scale, y_scale)
 
 
 def _frequency_scale(A, option):
@@ -1054,6 +1090,9 @@ def lft_gain_scheduled_hinf(P, block_sizes, nmeas: int, ncon: int, gamma: float 
     omega_s = _frequency_scale(parts0["A"], opt.frequency_scale)
     A, B, C, D = _abcd(P)
     Ps = control.ss(A / omega_s, B / np.sqrt(omega_s), C / np.sqrt(omega_s), D)
+    u_scale, y_scale = np.ones(ncon), np.ones(nmeas)
+    if opt.io_scaling:
+        Ps, u_scale, y_scale = _io_scaled_plant(Ps, block_sizes, nmeas, ncon)
     parts = partition_lft_plant(Ps, block_sizes, nmeas, ncon)
     lmis = _CharacterizationLMIs(parts, block_sizes, opt)
     info = dict(scaling_form=opt.scaling_form, frequency_scale=omega_s, solver=opt.solver,
@@ -1138,6 +1177,10 @@ def lft_gain_scheduled_hinf(P, block_sizes, nmeas: int, ncon: int, gamma: float 
     # Undo the time scaling: K(s) = K_scaled(s / omega_s).
     AK, BK, CK = AK * omega_s, BK * np.sqrt(omega_s), CK * np.sqrt(omega_s)
     r = int(sum(block_sizes))
+    # Undo the control/measurement scaling: u = Su u~, y~ = Sy y  ->  K = diag(Su, I) K~ diag(Sy, I).
+    out_s = np.concatenate([u_scale, np.ones(r)])
+    in_s = np.concatenate([y_scale, np.ones(r)])
+    BK, CK, DK = BK * in_s[None, :], out_s[:, None] * CK, out_s[:, None] * DK * in_s[None, :]
     in_names = [f"y[{i}]" for i in range(nmeas)] + [f"w_K_theta[{i}]" for i in range(r)]
     out_names = [f"u[{i}]" for i in range(ncon)] + [f"z_K_theta[{i}]" for i in range(r)]
     K = control.ss(AK, BK, CK, DK, inputs=in_names, outputs=out_names)
