@@ -1102,6 +1102,9 @@ def lft_gain_scheduled_hinf(P, block_sizes, nmeas: int, ncon: int, gamma: float 
     if gamma is not None:
         gamma = float(gamma)
         ok, vals, status = lmis.solve(gamma, minimize_kappa=False)
+        if not ok and str(status).startswith("solver_error"):
+            raise SolverError(f"LFT gain scheduling: the solver failed on (4.3.9)-(4.3.12) at "
+                              f"gamma = {gamma:.6g} ({status}); feasibility unknown")
         if not ok:
             raise InfeasibleError(
                 f"LFT gain scheduling: the LMIs (4.3.9)-(4.3.12) are infeasible at gamma = {gamma:.6g} "
@@ -1203,6 +1206,9 @@ def _minimize_gamma(lmis: _CharacterizationLMIs, opt: LFTSynthesisOptions, info)
 
     In the unit form gamma enters linearly; the SDP optimum is confirmed by the
     fixed-gamma problem, and the bisection is the fallback when the SDP fails.
+    In the bisection a solver failure counts as "infeasible", so the returned
+    value is an upper bound of the infimum in any case (each accepted level is
+    certified by the numpy check of :meth:`_CharacterizationLMIs.check`).
     """
     g = None
     if opt.scaling_form == "unit":
