@@ -1103,8 +1103,11 @@ def lft_gain_scheduled_hinf(P, block_sizes, nmeas: int, ncon: int, gamma: float 
         gamma = float(gamma)
         ok, vals, status = lmis.solve(gamma, minimize_kappa=False)
         if not ok and str(status).startswith("solver_error"):
-            raise SolverError(f"LFT gain scheduling: the solver failed on (4.3.9)-(4.3.12) at "
-                              f"gamma = {gamma:.6g} ({status}); feasibility unknown")
+            # Interior-point solvers often stop with a numerical error on infeasible LMIs;
+            # ask the fallback (SCS by default here) for a decision.
+            lmis.opt = LFTSynthesisOptions(**{**asdict(opt), "fallback_solver": opt.fallback_solver or "SCS"})
+            ok, vals, status = lmis.solve(gamma, minimize_kappa=False)
+            lmis.opt = opt
         if not ok:
             raise InfeasibleError(
                 f"LFT gain scheduling: the LMIs (4.3.9)-(4.3.12) are infeasible at gamma = {gamma:.6g} "
