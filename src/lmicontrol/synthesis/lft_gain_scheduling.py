@@ -1111,7 +1111,7 @@ def lft_gain_scheduled_hinf(P, block_sizes, nmeas: int, ncon: int, gamma: float 
         if not ok:
             raise InfeasibleError(
                 f"LFT gain scheduling: the LMIs (4.3.9)-(4.3.12) are infeasible at gamma = {gamma:.6g} "
-                f"(solver {opt.solver}: {status}); increase gamma or call with gamma=None to "
+                f"(last solver status: {status}); increase gamma or call with gamma=None to "
                 "compute the optimal level")
         gamma_lmi = gamma_used = gamma
     else:
