@@ -31,6 +31,7 @@ def _cases():
     except NotImplementedError:
         return
     yield "RTAC (6.4)", rtac, dict(rtac.info.get("recommended_options", {}))
+    yield "RTAC (6.4)", rtac, {"scaling_form": "thesis"}
 
 
 def main(repeat: int = 1):
