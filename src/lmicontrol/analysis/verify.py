@@ -156,6 +156,7 @@ def frequency_sweep_norm(sys, n_grid: int = 600, refine: int = 60, extra_frequen
     grid = np.unique(np.concatenate([np.logspace(np.log10(lo), np.log10(hi), n_grid),
                                      np.abs(poles.imag[np.abs(poles.imag) > 0]),
                                      np.abs(np.asarray(extra_frequencies, float))]))
+    grid = grid[np.isfinite(grid)]      # linfnorm reports an infinite peak frequency for D-dominated norms
     n_grid = grid.size
     vals = np.array([sv(w) for w in grid])
     best = max(float(vals.max()), sv(0.0), float(np.linalg.norm(D, 2)))
@@ -239,6 +240,14 @@ def verify_controller(P, K, nmeas: int, ncon: int, gamma: float | None, rtol: fl
         ``gamma * (1 + rtol)``, or the two norm computations disagree.
     """
     cl = closed_loop(P, K, nmeas, ncon)
+    if not all(np.all(np.isfinite(np.asarray(M, float))) for M in (cl.A, cl.B, cl.C, cl.D)):
+        msg = "verify_controller: the closed loop has non-finite (inf/NaN) entries; controller rejected"
+        if raise_on_failure:
+            raise VerificationError(msg)
+        return dict(stable=False, spectral_abscissa=float("nan"), verified_norm=float("inf"),
+                    norm_method="none", peak_frequency=float("nan"), norm_linfnorm=None,
+                    norm_hamiltonian=None, gamma=gamma, ok=False, message=msg,
+                    closed_loop_order=int(cl.nstates))
     alpha = spectral_abscissa(cl.A)
     out = dict(stable=bool(alpha < -stability_tol), spectral_abscissa=float(alpha),
                verified_norm=float("inf"), norm_method="none", peak_frequency=float("nan"),

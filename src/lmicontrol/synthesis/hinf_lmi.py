@@ -413,7 +413,7 @@ def hinfsyn_lmi(P, nmeas: int, ncon: int, *, gamma: float | None = None, gamma_r
                 state_scaling="balance", rs_balancing: bool = True, rs_balancing_rtol: float = 1e-2,
                 io_scaling: bool = True,
                 rs_bound: float = 1e7, lmi_margin: float = 1e-8,
-                center_etas=(1.5,), gamma_backoff=(1, 4, 16, 64),
+                center_etas=(1.5,), gamma_backoff=(1, 3, 10, 30, 100),
                 reconstruction: str = "congruence", order_tol: float = 1e-6,
                 verify_rtol: float = 1e-6, verify_crosscheck: bool = True) -> HinfSynthesisResult:
     """gamma-suboptimal H-infinity output-feedback synthesis by LMIs (Gahinet & Apkarian).
@@ -633,6 +633,9 @@ def _reconstruct(sc, pp, Rv, Sv, gamma_1, lmi_margin, order_tol, reconstruction,
                               "the boundary of (3.5.3). Try a smaller rs_bound or a larger gamma_rtol.")
         Theta, _, _ = _solve_theta(sc.A, sc.B1, sc.B2, sc.C1, sc.C2, sc.D11, sc.D12, sc.D21, Xcl, k,
                                    gamma_1, lmi_margin, solver, fallback, info)
+    if not np.all(np.isfinite(Theta)):
+        raise SolverError(f"hinfsyn_lmi: the reconstructed controller has non-finite entries at "
+                          f"gamma = {gamma_1:.6g} (singular M or N); try a larger gamma_rtol")
     AK, BK, CK, DK = Theta[:k, :k], Theta[:k, k:], Theta[k:, :k], Theta[k:, k:]
     # back to original u, y: u = Su u~, y~ = Sy^-1 y
     BK = BK / sc.sy[None, :]
@@ -818,6 +821,15 @@ def _solve_theta_congruence(A, B1, B2, C1, C2, D11, D12, D21, R, S, M, N, gamma_
     step = dict(step="controller (explicit, congruence form)", solver="numpy", status="optimal",
                 time=time.perf_counter() - t0, check=lmax)
     if Th is None or not lmax < -margin:
+        # SDP on the equilibrated LMI, maximizing its (relative) margin
+        t0 = time.perf_counter()
+        Th2, lmax2, st2 = _max_margin_theta(Psi, Gam, Lam, solver)
+        step = dict(step="controller (max-margin SDP, congruence form)", solver=solver, status=st2,
+                    time=time.perf_counter() - t0, check=lmax2)
+        if Th2 is not None and lmax2 < lmax:
+            Th, lmax = Th2, lmax2
+    if Th is None or not lmax < -margin:
+        info["solver_steps"].append(step)
         Thv = cp.Variable((n + m2, n + p2), name="Theta_hat")
         GTL = Gam @ Thv @ Lam
         L = Psi + GTL + GTL.T
@@ -843,3 +855,35 @@ def _solve_theta_congruence(A, B1, B2, C1, C2, D11, D12, D21, R, S, M, N, gamma_
     BK = Ninv @ (Bh - S @ B2 @ DK)
     AK = Ninv @ (Ah - N @ BK @ C2 @ R - S @ B2 @ CK @ M.T - S @ (A + B2 @ DK @ C2) @ R) @ Minv_T
     return np.block([[AK, BK], [CK, DK]])
+
+
+def _max_margin_theta(Psi, Gam, Lam, solver, theta_bound=1e6):
+    """``max t`` s.t. ``D L(Theta) D <= -t I`` on the Ruiz-equilibrated LMI (``||Theta~||_F <= theta_bound``).
+
+    Returns ``(Theta, max eigenvalue of the unscaled LMI, status)``.  Maximizing
+    the margin finds interior points where a zero-objective feasibility solve
+    stalls on LMIs whose relative margin is ~1e-11 (badly scaled plants).
+    """
+    d = _ruiz_sym(Psi)
+    Ps = Psi * d[:, None] * d[None, :]
+    G, L = Gam * d[:, None], Lam * d[None, :]
+    cl = np.linalg.norm(G, axis=0); cl = np.where(cl > 0, 1 / cl, 1.0)
+    rl = np.linalg.norm(L, axis=1); rl = np.where(rl > 0, 1 / rl, 1.0)
+    G2, L2 = G * cl[None, :], L * rl[:, None]
+    Th = cp.Variable((G2.shape[1], L2.shape[0]))
+    t = cp.Variable()
+    M = G2 @ Th @ L2
+    LM = _sym(Ps + M + M.T)
+    prob = cp.Problem(cp.Maximize(t), [LM << -t * np.eye(LM.shape[0]), t <= 1.0,
+                                       cp.norm(Th, "fro") <= theta_bound])
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", UserWarning)
+            prob.solve(solver=solver, **_SOLVER_OPTS.get(solver, {}))
+    except cp.error.SolverError:
+        return None, np.inf, "solver failed"
+    if Th.value is None:
+        return None, np.inf, prob.status
+    Theta = Th.value * cl[:, None] * rl[None, :]
+    GTL = Gam @ Theta @ Lam
+    return Theta, float(np.linalg.eigvalsh(_sym(Psi + GTL + GTL.T)).max()), prob.status
