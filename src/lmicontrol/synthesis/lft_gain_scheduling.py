@@ -106,7 +106,8 @@ class LFTSynthesisOptions:
     frequency_scale : float or "auto"
         ``omega_s`` of the time scaling ``s -> s / omega_s`` (1: none).  ``"auto"``
         takes the geometric mean of the smallest and largest nonzero eigenvalue
-        moduli of ``A``.
+        moduli of ``A``.  Missile (measured): succeeds for 100, 150, 200, 300;
+        fails for 1, "auto" (~47), 30, 50, 70 and 1000.
     io_scaling : bool
         Diagonal scaling of controls, measurements and theta channels before
         the LMIs (:func:`_io_scaled_plant`), undone on the controller.
