@@ -30,8 +30,8 @@ from lmicontrol.synthesis.riccati import hinfsyn_riccati
 from lmicontrol.weights import Weight
 
 
-def manipulator_plant():
-    G = TwoLinkManipulator().linearize(0.0, np.pi)
+def manipulator_plant(q2=np.pi):
+    G = TwoLinkManipulator().linearize(0.0, q2)
     W1 = Weight(tuple(np.polymul([1, 0.7826], [1, 0.7826])),
                 tuple(1.25 * np.polymul([1, 0.007], [1, 0.007])), "W1")
     W2 = Weight((1.0, 10.0), (1e-4, 1e-4 * 1e7), "W2")
@@ -69,6 +69,7 @@ def _time(fn, repeat):
 
 def main(repeat: int = 1):
     cases = [("manipulator 5.4.1", manipulator_plant(), "thesis 0.9877; Riccati ref. 0.9838"),
+             ("manipulator, q2 = 0 deg", manipulator_plant(0.0), "not in thesis"),
              ("RTAC 6.3", rtac_plant(), "thesis 0.735"),
              ("regular random (seed 0)", regular_plant(0), "")]
     print(f"Machine: {platform.processor() or platform.machine()}, Python {platform.python_version()}, "
@@ -80,7 +81,9 @@ def main(repeat: int = 1):
         runs = [("LMI (defaults)", lambda: hinfsyn_lmi(P, ny, nu)),
                 ("LMI, rs_balancing=False", lambda: hinfsyn_lmi(P, ny, nu, rs_balancing=False)),
                 ("Riccati (control.hinfsyn)", lambda: hinfsyn_riccati(P, ny, nu, timeout=20))]
-        if name.startswith("manipulator"):
+        if name == "manipulator, q2 = 0 deg":
+            runs = runs[:1]
+        if name.startswith("manipulator 5.4.1"):
             t = np.ones(P.nstates)
             t[8:] = 1e-4
             runs.append(("Riccati, shift 1e-4, W2 states x1e-4",

@@ -38,9 +38,9 @@ def regular_plant(seed):
     return control.ss(A, B, C, D)
 
 
-def manipulator_plant():
-    """Mixed-sensitivity plant of section 5.4.1 at q2 = 180 deg (10 states)."""
-    G = TwoLinkManipulator().linearize(0.0, np.pi)
+def manipulator_plant(q2=np.pi):
+    """Mixed-sensitivity plant of section 5.4.1 at q2 (default 180 deg, the design point; 10 states)."""
+    G = TwoLinkManipulator().linearize(0.0, q2)
     W1 = Weight(tuple(np.polymul([1, 0.7826], [1, 0.7826])),
                 tuple(1.25 * np.polymul([1, 0.007], [1, 0.007])), "W1")
     W2 = Weight((1.0, 10.0), (1e-4, 1e-4 * 1e7), "W2")
@@ -178,3 +178,14 @@ def test_direct_reconstruction_matches_congruence_form(rtac_result):
     Pr = regular_plant(0)
     rr = hinfsyn_lmi(Pr, 1, 1, reconstruction="direct")
     assert rr.verified_norm <= rr.gamma * (1 + 1e-6)
+
+
+def test_manipulator_other_configuration():
+    # q2 = 0: harder conditioning of the controller LMI (relative margin ~1e-11 after
+    # equilibration); measured gamma 1.1035, verified 1.1030, no verification back-off.
+    P, s = manipulator_plant(0.0)
+    r = hinfsyn_lmi(P, s["n_y"], s["n_u"])
+    assert r.order == 10
+    assert r.verified_norm <= r.gamma * (1 + 1e-6)
+    assert r.gamma == pytest.approx(1.1035, abs=1e-2)
+    assert r.info["verification_failures"] == []
