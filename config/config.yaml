@@ -129,7 +129,9 @@ designs:
     weights:
       W1: {given: direct, num: [2.01], den: [1.0, 0.201]}
       W2: {given: direct, num: [9.678, 0.029, 0.0, 0.0], den: [1.0, 1.206e+4, 1.136e+7, 1.066e+10]}
-    synthesis: {}          # options of lmicontrol.synthesis.lft_gain_scheduling (defaults documented there)
+    synthesis:             # options of lmicontrol.synthesis.lft_gain_scheduling.LFTSynthesisOptions
+      frequency_scale: 100.0   # time scaling s -> s/100 before the LMIs (undone on the controller);
+                               # needed for conditioning: W2 spans 3e-3 to 1e4 rad/s (measured: 100-300 work)
     simulation:            # Figure 7.3: unit step of the a_zv reference along both trajectories
       reference_step: 1.0
       t_final: 2.0

@@ -5,14 +5,14 @@ figures:
   fig5_1: {number: '5.1', kind: diagram, status: planned, caption: 'Two-link manipulator'}
   fig5_2: {number: '5.2', kind: diagram, status: planned, caption: 'Perturbed System with associated weighting functions'}
   fig5_3: {number: '5.3', kind: diagram, status: planned, caption: 'LFT Description of the System'}
-  fig5_4: {number: '5.4', kind: computed, status: planned, caption: 'Sensitivity S and W_1^{-1}'}
-  fig5_5: {number: '5.5', kind: computed, status: planned, caption: 'Complementary sensitivity T and W_3^{-1}'}
-  fig5_6: {number: '5.6', kind: computed, status: planned, caption: 'Singular value plot of the controller K'}
-  fig5_7: {number: '5.7', kind: computed, status: planned, caption: 'Step response and control signal of Linear system to a small signal at the point of design $q_2 = 180$ deg with \mathcal{H}_∞ Controller'}
-  fig5_8: {number: '5.8', kind: computed, status: planned, caption: 'Small-signal step response and control signal for different q_2 using the same controller'}
-  fig5_9: {number: '5.9', kind: computed, status: planned, caption: 'Sensitivity function S for different q_2 using the same controller'}
-  fig5_10: {number: '5.10', kind: computed, status: planned, caption: 'Complementary Sensitivity T for different q_2 using the same controller'}
-  fig5_11: {number: '5.11', kind: computed, status: planned, caption: 'Nonlinear simulation with \mathcal{H}_∞ Controller'}
+  fig5_4: {number: '5.4', kind: computed, status: implemented, caption: 'Sensitivity S and W_1^{-1}'}
+  fig5_5: {number: '5.5', kind: computed, status: implemented, caption: 'Complementary sensitivity T and W_3^{-1}'}
+  fig5_6: {number: '5.6', kind: computed, status: implemented, caption: 'Singular value plot of the controller K'}
+  fig5_7: {number: '5.7', kind: computed, status: implemented, caption: 'Step response and control signal of Linear system to a small signal at the point of design $q_2 = 180$ deg with \mathcal{H}_∞ Controller'}
+  fig5_8: {number: '5.8', kind: computed, status: implemented, caption: 'Small-signal step response and control signal for different q_2 using the same controller'}
+  fig5_9: {number: '5.9', kind: computed, status: implemented, caption: 'Sensitivity function S for different q_2 using the same controller'}
+  fig5_10: {number: '5.10', kind: computed, status: implemented, caption: 'Complementary Sensitivity T for different q_2 using the same controller'}
+  fig5_11: {number: '5.11', kind: computed, status: implemented, caption: 'Nonlinear simulation with \mathcal{H}_∞ Controller'}
   fig5_12: {number: '5.12', kind: diagram, status: planned, caption: 'Perturbed System with Multiplicative Uncertainty used for μ -Synthesis'}
   fig5_13: {number: '5.13', kind: computed, status: planned, caption: 'Robust Stability μ plot'}
   fig5_14: {number: '5.14', kind: computed, status: planned, caption: 'Robust Performance μ plot'}
@@ -36,9 +36,9 @@ figures:
   fig6_2: {number: '6.2', kind: computed, status: implemented, caption: 'σ -plot of the mapping $d \rightarrow [\theta \ z]^T$'}
   fig6_3: {number: '6.3', kind: diagram, status: planned, caption: 'System Interconnection for \mathcal{H}_∞ Design'}
   fig6_4: {number: '6.4', kind: diagram, status: planned, caption: 'LFT Description for Augmented Plant'}
-  fig6_5: {number: '6.5', kind: computed, status: planned, caption: 'Sensitivity S and W_3^{-1}'}
-  fig6_6: {number: '6.6', kind: computed, status: planned, caption: 'Impulse Response of the Closed-Loop System'}
-  fig6_7: {number: '6.7', kind: computed, status: planned, caption: 'Plot of γ v/s θ'}
+  fig6_5: {number: '6.5', kind: computed, status: implemented, caption: 'Sensitivity S and W_3^{-1}'}
+  fig6_6: {number: '6.6', kind: computed, status: implemented, caption: 'Impulse Response of the Closed-Loop System'}
+  fig6_7: {number: '6.7', kind: computed, status: implemented, caption: 'Plot of γ v/s θ'}
   fig6_8: {number: '6.8', kind: diagram, status: planned, caption: 'Gain-Scheduled Control of RTAC'}
   fig6_9: {number: '6.9', kind: diagram, status: planned, caption: 'LFT Block diagram of the Augmented Plant'}
   fig6_10: {number: '6.10', kind: computed, status: planned, caption: 'Open-loop mapping, closed-loop mapping and W_3^{-1}'}
@@ -48,6 +48,6 @@ figures:
   fig6_14: {number: '6.14', kind: computed, status: planned, caption: 'Nonlinear simulation to an impulse disturbance'}
   fig6_15: {number: '6.15', kind: computed, status: planned, caption: 'Variation of parameter p_2 to an impulse disturbance'}
   fig7_1: {number: '7.1', kind: diagram, status: planned, caption: 'Missile Control Autopilot'}
-  fig7_2: {number: '7.2', kind: computed, status: planned, caption: 'Parameter trajectories 1 (solid), 2 (dashed)'}
-  fig7_3: {number: '7.3', kind: computed, status: planned, caption: 'Nonlinear simulation of missile over trajectories 1 (solid), 2 (dashed)'}
+  fig7_2: {number: '7.2', kind: computed, status: implemented, caption: 'Parameter trajectories 1 (solid), 2 (dashed)'}
+  fig7_3: {number: '7.3', kind: computed, status: implemented, caption: 'Nonlinear simulation of missile over trajectories 1 (solid), 2 (dashed)'}
   figB_1: {number: 'B.1', kind: computed, status: implemented, caption: 'Variation of Determinant with angle q_2'}

@@ -41,6 +41,7 @@ for name, trajectory in missile_trajectories(design).items():
                    f"{name}_delta_m": result.u[0], f"{name}_parameters": result.recorded})
     metrics[name] = {
         "settling_time_s": settling_time(result.t, a_zv, step, band=settings["settling_band"]),
+        "settling_time_5pct_s": settling_time(result.t, a_zv, step, band=0.05),
         "overshoot_percent": float(100 * max(0.0, (a_zv.max() - step) / step)),
         "final_value": float(a_zv[-1]),
         "peak_fin_deflection": float(np.max(np.abs(result.u))),
