@@ -343,6 +343,7 @@ class _RSLmis:
         first = True
         if start is not None and max(self.check(start[0], start[1], hi)) < 0:
             best = (hi, start[0], start[1])
+        statuses = []
         for i in range(0 if best else max_doublings):
             step = 1.5 if i < 2 else 4.0
             ok, R, S, rec = self.feasible(hi, solver, False)
@@ -350,9 +351,17 @@ class _RSLmis:
             if ok:
                 best = (hi, R, S)
                 break
+            statuses.append(rec["status"])
             first = False
+            if hi > 1e12:
+                break
             hi *= step
         if best is None:
+            if not any(st in (cp.INFEASIBLE, cp.INFEASIBLE_INACCURATE) for st in statuses):
+                raise SolverError(
+                    f"hinfsyn_lmi: solver {solver} returned no certified point of (3.5.1)-(3.5.3) for any "
+                    f"gamma up to {hi:.3g} (statuses: {sorted(set(statuses))}); this is a numerical failure, "
+                    "not a proof of infeasibility. Try solver='CLARABEL' or a smaller rs_bound.")
             raise InfeasibleError(
                 f"hinfsyn_lmi: the LMIs (3.5.1)-(3.5.3) are infeasible for every gamma up to {hi:.3g} "
                 f"with trace(R) + trace(S) <= rs_bound (scaled coordinates). "
