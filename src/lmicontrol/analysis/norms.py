@@ -57,7 +57,8 @@ def hinf_norm(sys, tol: float = 1e-10) -> tuple[float, float]:
     return float(gpeak), float(fpeak)
 
 
-def hinf_norm_hamiltonian(sys, rtol: float = 1e-6, omega_grid: np.ndarray | None = None) -> float:
+def hinf_norm_hamiltonian(sys, rtol: float = 1e-6, omega_grid: np.ndarray | None = None,
+                          max_iter: int = 200) -> float:
     """H-infinity norm of a stable system by Hamiltonian bisection.
 
     For ``gamma`` larger than ``sigma_max(D)``, ``gamma`` exceeds the norm if and
@@ -92,12 +93,19 @@ def hinf_norm_hamiltonian(sys, rtol: float = 1e-6, omega_grid: np.ndarray | None
         H = np.block([[Ah, B @ Rinv @ B.T],
                       [-C.T @ (np.eye(D.shape[0]) + D @ Rinv @ D.T) @ C, -Ah.T]])
         eig = np.linalg.eigvals(H)
-        scale = max(1.0, np.max(np.abs(eig)))
-        return bool(np.any(np.abs(eig.real) < 1e-9 * scale))
+        # relative to each eigenvalue's own size: a global scale would flag the slow
+        # modes of a stiff system (poles from -1e-3 to -1e7) as imaginary
+        return bool(np.any(np.abs(eig.real) < 1e-9 * np.maximum(1.0, np.abs(eig))))
 
-    while has_imaginary_eig(upper):
+    for _ in range(max_iter):
+        if not has_imaginary_eig(upper):
+            break
         upper *= 2.0
-    while (upper - lower) > rtol * upper:
+    else:
+        raise ValueError("hinf_norm_hamiltonian: no upper bound found (ill-conditioned system)")
+    for _ in range(max_iter):
+        if (upper - lower) <= rtol * upper:
+            break
         mid = 0.5 * (lower + upper)
         if has_imaginary_eig(mid):
             lower = mid
