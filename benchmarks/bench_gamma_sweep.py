@@ -20,8 +20,8 @@ def main(jobs: int = 2) -> None:
             src = REPO / name
             (shutil.copytree if src.is_dir() else shutil.copy2)(src, work / name)
         start = time.perf_counter()
-        subprocess.run([sys.executable, "-m", "snakemake", "-j", str(jobs), "--quiet",
-                        "results/rtac_hinf/gamma_sweep.json"], cwd=work, check=True,
+        subprocess.run([sys.executable, "-m", "snakemake", "-j", str(jobs),
+                        "results/rtac_hinf/gamma_sweep.json", "--quiet", "all"], cwd=work, check=True,
                        stdout=subprocess.DEVNULL)
         elapsed = time.perf_counter() - start
         n = len(list((work / "results" / "rtac_hinf" / "gamma_sweep").glob("theta_*.json")))
