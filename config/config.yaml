@@ -117,7 +117,17 @@ designs:
     weights:
       W3: {given: inverse, gain: 8.0, zeros: [-0.1], poles: [-10.0]}
       Wn: {given: inverse, gain: 1000.0, zeros: [], poles: []}
-    synthesis: {}
+    synthesis:             # options of lmicontrol.synthesis.lft_gain_scheduling.LFTSynthesisOptions
+                           # (measured, see benchmarks/lft_results.md, section "RTAC")
+      scaling_form: thesis # (4.3.9)-(4.3.12) as printed (certificate for ||Theta|| <= 1/gamma): the
+                           # unit form (whole box) is provably infeasible for Table 6.2 -- at p1 = 0.1
+                           # a complex p2 = 1.13j (|theta_2| = 0.057) makes the cart mode at 11.3 rad/s
+                           # uncontrollable, so no LFT certificate can cover the box
+      gamma: 10.0          # prescribed level, as in the thesis's gslmi (Appendix A fixes gamma); the
+                           # LMI optimum is 4.45 but controllers built at 4.9-7 fail the frozen check
+                           # (unstable at p1 = 0.1); 8, 9, 10, 12, 14, 16, 20 pass; 10 is mid-band
+      frequency_scale: 10.0   # s -> s/10 (cart mode 11.3 rad/s): needed for the reconstruction;
+                              # without it only isolated levels (12, 35-50) pass the frozen check
     frozen_theta_deg: 45.0     # Figure 6.10: frozen operating point (theta_dot = 0); not stated in the thesis
     omega_range: [1.0e-2, 1.0e+3]
     simulations:               # Figures 6.11-6.15 (nonlinear RTAC, LFT controller scheduled by p(x))

@@ -176,7 +176,7 @@ def missile_lft_plant(z_alpha_bounds=(0.5, 4.0), m_alpha_bounds=(0.0, 106.0),
 
 def rtac_lft_plant(params=None, p1_bounds=(0.1, 1.0), p2_bounds=(-20.0, 20.0),
                    w3_inverse_num=(8.0, 0.8), w3_inverse_den=(1.0, 10.0), wn_inverse=1000.0,
-                   balance_weights: bool = True) -> LPVDesignPlant:
+                   balance_weights: bool = True, noise: str = "both") -> LPVDesignPlant:
     """LFT augmented plant of the RTAC gain-scheduled design (section 6.4).
 
     Model (6.2.3): ``E(p1) x_dot = A(p2) x + B [F; N]``, ``x = [theta, z, theta_dot, z_dot]``,
@@ -229,13 +229,20 @@ def rtac_lft_plant(params=None, p1_bounds=(0.1, 1.0), p2_bounds=(-20.0, 20.0),
     if not wn_inverse > 0:
         raise ConfigError("wn_inverse must be > 0")
     wn = 1.0 / float(wn_inverse)
+    noise_channels = {"both": ["n_theta", "n_z"], "theta": ["n_theta"], "z": ["n_z"], "common": ["n"]}
+    if noise not in noise_channels:
+        raise ConfigError(f"rtac_lft_plant: noise must be one of {sorted(noise_channels)}, not {noise!r}")
+    # noise columns: G (2 x nn) with y = [theta, z] + wn * G n
+    G_noise = {"both": np.eye(2), "theta": np.array([[1.0], [0.0]]), "z": np.array([[0.0], [1.0]]),
+               "common": np.ones((2, 1))}[noise]
+    nn = G_noise.shape[1]
     # W3 = (W3^-1)^-1, one copy per output.
     a3, b3, c3, d3 = _weight_ss(w3_inverse_den, w3_inverse_num, "W3", balance_weights)
     n3 = a3.shape[0]
     nw = 2 * n3
     ntot = n + nw
-    # Columns: [x (4), x_W3 (2 n3), w_theta (r), d, n_theta, n_z, N]
-    ncol = ntot + r + 4
+    # Columns: [x (4), x_W3 (2 n3), w_theta (r), d, noise (nn), N]
+    ncol = ntot + r + 2 + nn
     def rows(k):
         return np.zeros((k, ncol))
     x_rows = rows(n); x_rows[:, :n] = np.eye(n)
@@ -245,7 +252,7 @@ def rtac_lft_plant(params=None, p1_bounds=(0.1, 1.0), p2_bounds=(-20.0, 20.0),
         out[:, :n] = Crow
         out[:, ntot:ntot + r] = Drow[:, :r]
         out[:, ntot + r] = Drow[:, r]          # F = d
-        out[:, ntot + r + 3] = Drow[:, r + 1]  # N
+        out[:, ntot + r + 1 + nn] = Drow[:, r + 1]  # N
         return out
     dx = ol(A, Bl)
     z_th = ol(Cl[:r], Dl[:r])
@@ -255,18 +262,22 @@ def rtac_lft_plant(params=None, p1_bounds=(0.1, 1.0), p2_bounds=(-20.0, 20.0),
         xw = rows(n3); xw[:, n + j * n3:n + (j + 1) * n3] = np.eye(n3)
         dW.append(a3 @ xw + b3 @ y_ol[j:j + 1])
         zW.append(c3 @ xw + d3 @ y_ol[j:j + 1])
-    noise = rows(2); noise[0, ntot + r + 1] = wn; noise[1, ntot + r + 2] = wn
-    y = y_ol + noise
+    y_noise = rows(2); y_noise[:, ntot + r + 1:ntot + r + 1 + nn] = wn * G_noise
+    y = y_ol + y_noise
     dyn = np.vstack([dx] + dW)
     out = np.vstack([z_th] + zW + [y])
     P = control.ss(dyn[:, :ntot], dyn[:, ntot:], out[:, :ntot], out[:, ntot:],
-                   inputs=[f"w_theta[{j}]" for j in range(r)] + ["d", "n_theta", "n_z", "N"],
+                   inputs=[f"w_theta[{j}]" for j in range(r)] + ["d"] + noise_channels[noise] + ["N"],
                    outputs=[f"z_theta[{j}]" for j in range(r)] + ["z1", "z2", "y_theta", "y_z"],
                    states=["theta", "z", "theta_dot", "z_dot"] + [f"xW3[{j}]" for j in range(nw)])
     lft = LFTPlant(P, list(open_loop.block_sizes), box)
     return LPVDesignPlant(lft=lft, nmeas=2, ncon=1, open_loop=open_loop,
-                          info={"w": ["d = F", "n_theta", "n_z"], "z": ["W3 theta", "W3 z"],
-                                "y": ["theta + Wn n_theta", "z + Wn n_z"], "u": ["N"],
+                          info={"w": ["d = F"] + noise_channels[noise], "z": ["W3 theta", "W3 z"],
+                                "y": {"both": ["theta + Wn n_theta", "z + Wn n_z"],
+                                      "theta": ["theta + Wn n_theta", "z"],
+                                      "z": ["theta", "z + Wn n_z"],
+                                      "common": ["theta + Wn n", "z + Wn n"]}[noise], "u": ["N"],
+                                "noise": noise,
                                 "balanced_weights": bool(balance_weights),
                                 "section": "6.4, (6.2.3), Tables 6.1-6.2",
                                 "recommended_options": {"scaling_form": "unit"}})
