@@ -102,6 +102,47 @@ def test_summary_agrees_with_thesis_values(built):
                                                                  rel=0.08)
 
 
+def test_hinf_designs_against_thesis(built):
+    summary = json.loads((built / "results" / "summary.json").read_text())
+    thesis = yaml.safe_load((REPO / "tests" / "reference" / "thesis_values.yaml").read_text())
+    manip, rtac = summary["manip_hinf"], summary["rtac_hinf"]
+    # 5.4.1: 10 states, gamma 0.9877 (the LMI infimum is not attained: we land slightly above)
+    assert manip["order"] == thesis["manip_hinf"]["order"]["value"]
+    assert manip["gamma"] == pytest.approx(thesis["manip_hinf"]["gamma"]["value"], rel=0.03)
+    assert manip["verified_norm"] <= manip["gamma"] * (1 + 1e-6)
+    assert manip["closed_loop_spectral_abscissa"] < 0
+    # Figure 5.7: settling time about 7 s; Figure 5.6: controller bandwidth below 10^3 rad/s
+    linear = summary["manip_hinf_linear"]
+    assert linear["settling_time_s"] == pytest.approx(thesis["manip_hinf"]["settling_time_s"]["value"], abs=1.5)
+    assert linear["controller_bandwidth_rad_s"] < 1e3
+    assert all(v["closed_loop_stable"] for v in linear["per_q2"].values())
+    # 6.3: gamma 0.735; Figure 6.6: settling about 2 s
+    assert rtac["gamma"] == pytest.approx(thesis["rtac_hinf"]["gamma"]["value"], rel=0.01)
+    assert rtac["verified_norm"] <= rtac["gamma"] * (1 + 1e-6)
+    assert summary["rtac_hinf_impulse"]["settling_time_s"] <= thesis["rtac_hinf"]["settling_time_s"]["value"]
+    # Figure 6.7: gamma grows towards theta = +-90 deg (loss of coupling) and is symmetric in theta
+    sweep = summary["rtac_hinf_gamma_sweep"]
+    gammas = np.array(sweep["gamma"])
+    assert len(gammas) >= 37 and abs(sweep["theta_at_gamma_min_deg"]) <= 10
+    np.testing.assert_allclose(gammas, gammas[::-1], rtol=5e-3)
+    assert gammas[0] > 4 * sweep["gamma_min"]
+
+
+def test_missile_design_against_thesis(built):
+    summary = json.loads((built / "results" / "summary.json").read_text())
+    thesis = yaml.safe_load((REPO / "tests" / "reference" / "thesis_values.yaml").read_text())
+    design = summary["missile_gs"]
+    assert design["order"] == thesis["missile_gs"]["order"]["value"]
+    assert design["gamma"] == pytest.approx(thesis["missile_gs"]["gamma"]["value"], rel=0.1)
+    assert design["frozen_points"] >= 200 and design["frozen_worst_norm"] <= design["gamma"]
+    sims = summary["missile_gs_simulation"]
+    for run in sims.values():
+        assert run["parameters_inside_box"] and run["final_value"] == pytest.approx(1.0, abs=0.02)
+    # settling within about 0.5 s on trajectory 1 (5 % band; 2 % band reported too), slower on trajectory 2
+    assert sims["trajectory_1"]["settling_time_5pct_s"] <= thesis["missile_gs"]["settling_time_s"]["value"]
+    assert sims["trajectory_2"]["settling_time_s"] >= sims["trajectory_1"]["settling_time_s"]
+
+
 def test_tables_and_provenance(built):
     table = (built / "results" / "tables" / "table6_1.md").read_text()
     assert "| Spring stiffness | k | 186.3 | N/m |" in table
