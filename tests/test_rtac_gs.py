@@ -1,0 +1,169 @@
+"""RTAC LFT gain-scheduled design (thesis section 6.4, design id ``rtac_gs``).
+
+What is asserted (all numbers measured here, see ``benchmarks/lft_results.md``):
+
+* no LFT certificate -- (4.3.9)-(4.3.12) in any scaling form, any gamma, any
+  reading of the noise channels -- can cover the box of Table 6.2: at p1 = 0.1 the
+  complex value p2 = j omega0 p1 (|theta_2| = 0.057) makes the cart mode
+  s = j omega0 uncontrollable from N, so every closed loop has a pole there, and
+  the scaled small-gain certificate covers complex Theta;
+* the same argument bounds the thesis form from below (gamma_lmi > 4.03); the
+  bisection gives 4.45;
+* the controller of the pipeline (config ``designs/rtac_gs/synthesis``: thesis
+  form, prescribed gamma = 10, s -> s/10) is 6th order and passes the frozen
+  verification on the whole box (corners + 200 random points, seed 20021) with
+  worst frozen norm 2.03.
+"""
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from lmicontrol.errors import InfeasibleError, SolverError, VerificationError
+from lmicontrol.lft import theta_matrix, upper_lft, lower_lft
+from lmicontrol.lpv_plants import rtac_lft_plant
+from lmicontrol.models.rtac import RTACParameters
+from lmicontrol.synthesis import lft_gain_scheduling as gs
+from lmicontrol.synthesis.lft_gain_scheduling import LFTSynthesisOptions, lft_gain_scheduled_hinf
+
+CONFIG = Path(__file__).resolve().parents[1] / "config" / "config.yaml"
+# The options of config/config.yaml designs/rtac_gs/synthesis (checked below) + the pipeline seed.
+RTAC_GS_OPTIONS = dict(scaling_form="thesis", gamma=10.0, frequency_scale=10.0)
+SEED = 20021
+
+
+@pytest.fixture(scope="module")
+def rtac():
+    return rtac_lft_plant()
+
+
+@pytest.fixture(scope="module")
+def rtac_result(rtac):
+    return lft_gain_scheduled_hinf(rtac.plant, rtac.block_sizes, rtac.nmeas, rtac.ncon, seed=SEED,
+                                   **RTAC_GS_OPTIONS)
+
+
+def _omega0():
+    p = RTACParameters()
+    return float(np.sqrt(p.k / (p.M + p.m)))          # cart natural frequency, 11.31 rad/s
+
+
+def _frozen_complex(dp, p1, p2):
+    """(A, B) of F_u(P, Theta) at a complex parameter value (the LMI certificate covers it)."""
+    P = dp.plant
+    r = dp.lft.r
+    A, B, C, D = (np.asarray(M, float) for M in (P.A, P.B, P.C, P.D))
+    theta = (np.array([p1, p2], complex) - dp.lft.box.centre) / dp.lft.box.half_width
+    Th = np.diag(np.repeat(theta, dp.block_sizes))
+    F = np.linalg.solve(np.eye(r) - Th @ D[:r, :r], Th)
+    return A + B[:, :r] @ F @ C[:r], B[:, r:] + B[:, :r] @ F @ D[:r, r:]
+
+
+def test_config_holds_the_tested_options():
+    cfg = yaml.safe_load(CONFIG.read_text())
+    assert cfg["designs"]["rtac_gs"]["synthesis"] == RTAC_GS_OPTIONS
+    assert cfg["numerics"]["random_seed"] == SEED
+    assert cfg["rtac"]["gs_parameter_bounds"] == {"p1": [0.1, 1.0], "p2": [-20.0, 20.0]}
+
+
+@pytest.mark.parametrize("p1", [0.1, 0.55, 1.0])
+def test_complex_p2_makes_cart_mode_uncontrollable(rtac, p1):
+    """PBH: at p2 = j omega0 p1 the mode s = j omega0 is uncontrollable from N (any controller).
+
+    The cart row of (6.2.3) at s = j omega0 reads me (j omega0 p1 - p2) theta_dot = F; it
+    vanishes identically and contains no control.  For p1 = 0.1 this needs only
+    |theta_2| = 0.057, so no certificate covering ||Theta|| <= 1 (unit form) exists.
+    """
+    w0 = _omega0()
+    A, B = _frozen_complex(rtac, p1, 1j * w0 * p1)
+    B_N = B[:, -1:]
+    sv = np.linalg.svd(np.hstack([1j * w0 * np.eye(A.shape[0]) - A, B_N]), compute_uv=False)
+    assert sv[-1] < 1e-13 * sv[0]                      # measured <= 7e-18 relative
+    # a real p2 of the same size does not: the frozen (real) plant stays controllable
+    A_r, B_r = _frozen_complex(rtac, p1, w0 * p1)
+    sv_r = np.linalg.svd(np.hstack([1j * w0 * np.eye(6) - A_r, B_r[:, -1:]]), compute_uv=False)
+    assert sv_r[-1] > 1e-9 * sv_r[0]                   # measured >= 3e-7 relative
+
+
+def test_radius_bound_and_thesis_form_gamma(rtac):
+    """Thesis form certifies ||Theta|| <= 1/gamma: a ball containing p2 = j omega0 p1 is impossible.
+
+    In the ball of radius rho: p1 >= 0.55 - 0.45 rho, |p2| <= 20 rho, so rho < rho* =
+    0.55 w0 / (20 + 0.45 w0) = 0.248, i.e. gamma_lmi > 4.03.  Measured bisection: 4.45
+    (thesis: 2.9, which is therefore infeasible for these LMIs in normalized parameters).
+    """
+    w0 = _omega0()
+    rho_star = 0.55 * w0 / (20 + 0.45 * w0)
+    assert rho_star == pytest.approx(0.2479, abs=1e-3)
+    opt = LFTSynthesisOptions(scaling_form="thesis")
+    parts = gs.partition_lft_plant(rtac.plant, rtac.block_sizes, rtac.nmeas, rtac.ncon)
+    lmis = gs._CharacterizationLMIs(parts, rtac.block_sizes, opt)
+    g = gs._minimize_gamma(lmis, opt, {"bisection": []})
+    assert g > 1.0 / rho_star
+    assert g == pytest.approx(4.45, rel=0.01)
+    ok, _, _ = lmis.solve(2.9, minimize_kappa=False)
+    assert not ok                                                   # the thesis's level
+
+
+def test_unit_form_reports_infeasible(rtac):
+    with pytest.raises(InfeasibleError):
+        lft_gain_scheduled_hinf(rtac.plant, rtac.block_sizes, rtac.nmeas, rtac.ncon,
+                                scaling_form="unit", n_random=0)
+
+
+def test_pipeline_controller_verified_on_the_full_box(rtac, rtac_result):
+    res = rtac_result
+    assert res.gamma == 10.0 and res.gamma_lmi == 10.0               # prescribed level
+    assert res.order == 6
+    assert res.block_sizes == [2, 1]
+    assert res.frozen_points == 4 + 200
+    assert res.frozen_worst_norm <= res.gamma
+    assert res.frozen_worst_norm == pytest.approx(2.026, rel=0.03)
+    assert res.info["certified_theta_radius"] == pytest.approx(0.1)   # thesis form: 1/gamma
+    K = res.controller
+    assert (K.ninputs, K.noutputs) == (2 + 3, 1 + 3)
+
+
+def test_pipeline_controller_on_a_grid(rtac, rtac_result):
+    """Beyond the verification sample: 9 x 9 grid incl. p1 = 0.1, p2 = 0 (LTI optimum there 2.30)."""
+    from lmicontrol.analysis.verify import closed_loop
+    from lmicontrol.analysis.norms import hinf_norm
+
+    K, r = rtac_result.controller, rtac.lft.r
+    worst_abscissa, worst_norm = -np.inf, 0.0
+    for t1 in np.linspace(-1, 1, 9):
+        for t2 in np.linspace(-1, 1, 9):
+            Th = theta_matrix([t1, t2], rtac.block_sizes)
+            cl = closed_loop(upper_lft(rtac.plant, Th, r), lower_lft(K, Th, r), rtac.nmeas, rtac.ncon)
+            worst_abscissa = max(worst_abscissa, float(np.linalg.eigvals(np.asarray(cl.A)).real.max()))
+            worst_norm = max(worst_norm, hinf_norm(cl)[0])
+    assert worst_abscissa < -0.01                  # measured -0.0168 (slow cart mode at p1 = 0.1)
+    assert worst_norm <= rtac_result.gamma
+    assert worst_norm == pytest.approx(2.41, rel=0.05)   # at p1 = 0.1, p2 ~ -4 (31 x 31 grid: 2.414)
+
+
+def test_lower_levels_fail_the_frozen_check(rtac):
+    """Built close to gamma_lmi (7 = 1.57 gamma_lmi) the controller is unstable at p1 = 0.1."""
+    with pytest.raises(VerificationError, match=r"theta = \[-1\.0, 1\.0\].*not internally stable"):
+        lft_gain_scheduled_hinf(rtac.plant, rtac.block_sizes, rtac.nmeas, rtac.ncon, seed=SEED,
+                                **{**RTAC_GS_OPTIONS, "gamma": 7.0})
+
+
+@pytest.mark.parametrize("noise, m1", [("both", 3), ("theta", 2), ("z", 2), ("common", 2)])
+def test_noise_readings(noise, m1):
+    """Readings of the missing Figures 6.8-6.9: the thesis states m1 = p1 (= 2) -> one noise channel."""
+    dp = rtac_lft_plant(noise=noise)
+    parts = gs.partition_lft_plant(dp.plant, dp.block_sizes, dp.nmeas, dp.ncon)
+    assert (parts["m1"], parts["p1"], parts["p2"], parts["m2"]) == (m1, 2, 2, 1)
+    assert np.linalg.matrix_rank(parts["D21"]) == (2 if noise == "both" else 1)
+    assert dp.info["noise"] == noise
+
+
+def test_single_noise_on_theta_also_verified():
+    """m1 = p1 = 2 with the noise on theta only: the same options give a verified controller."""
+    dp = rtac_lft_plant(noise="theta")
+    res = lft_gain_scheduled_hinf(dp.plant, dp.block_sizes, dp.nmeas, dp.ncon, seed=SEED,
+                                  **RTAC_GS_OPTIONS)
+    assert res.order == 6
+    assert res.frozen_worst_norm == pytest.approx(2.186, rel=0.03)
