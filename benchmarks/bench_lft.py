@@ -30,8 +30,12 @@ def _cases():
         rtac = rtac_lft_plant()
     except NotImplementedError:
         return
-    yield "RTAC (6.4)", rtac, dict(rtac.info.get("recommended_options", {}))
+    yield "RTAC (6.4)", rtac, dict(rtac.info.get("recommended_options", {}))   # = config rtac_gs
+    yield "RTAC (6.4)", rtac, {"scaling_form": "unit"}
     yield "RTAC (6.4)", rtac, {"scaling_form": "thesis"}
+    yield "RTAC (6.4)", rtac, {"scaling_form": "thesis", "frequency_scale": 10.0}
+    yield "RTAC (6.4), noise on theta", rtac_lft_plant(noise="theta"), \
+        dict(rtac.info.get("recommended_options", {}))
 
 
 def main(repeat: int = 1):
@@ -41,7 +45,8 @@ def main(repeat: int = 1):
         for _ in range(repeat):
             t0 = time.perf_counter()
             try:
-                res = lft_gain_scheduled_hinf(dp.plant, dp.block_sizes, dp.nmeas, dp.ncon, **options)
+                res = lft_gain_scheduled_hinf(dp.plant, dp.block_sizes, dp.nmeas, dp.ncon, seed=20021,
+                                              **options)
             except Exception as exc:            # report, do not hide
                 err = f"{type(exc).__name__}: {str(exc)[:160]}"
                 times.append(time.perf_counter() - t0)

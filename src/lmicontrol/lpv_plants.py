@@ -189,7 +189,20 @@ def rtac_lft_plant(params=None, p1_bounds=(0.1, 1.0), p2_bounds=(-20.0, 20.0),
     Interconnection (reading of the missing Figures 6.8-6.9, see the report):
     exogenous inputs ``w = [d, n_theta, n_z]`` (``d = F`` the disturbance force,
     ``n`` measurement noise), errors ``z = [W3 theta, W3 z]``, measurements
-    ``y = [theta + Wn n_theta, z + Wn n_z]``, control ``u = N``.
+    ``y = [theta + Wn n_theta, z + Wn n_z]``, control ``u = N`` (``noise="both"``).
+    The thesis says Wn was added to make ``m1 = p1`` (= 2), i.e. a single noise
+    channel; where it enters is not stated: ``noise="theta"`` (``y = [theta + Wn n,
+    z]``), ``"z"`` or ``"common"`` (``y = [theta, z] + Wn [n; n]``).  The reading
+    does not change the conclusions measured in ``benchmarks/lft_results.md``: the
+    noise enters neither (4.3.9) nor the obstruction below.
+
+    No LFT certificate covers the box of Table 6.2 (any gamma, any scaling
+    form, any noise reading): the cart row of (6.2.3) at ``s = j omega0``
+    (``omega0 = sqrt(k / (M + m)) = 11.31`` rad/s) reads
+    ``m e (j omega0 p1 - p2) theta_dot = F`` and vanishes for the *complex*
+    value ``p2 = j omega0 p1`` -- the cart mode is then uncontrollable from N and
+    a pole of every closed loop, while the scaled small-gain certificate covers
+    complex Theta.  At ``p1 = 0.1`` that needs only ``|theta_2| = 0.057``.
 
     Parameters
     ----------
@@ -202,11 +215,15 @@ def rtac_lft_plant(params=None, p1_bounds=(0.1, 1.0), p2_bounds=(-20.0, 20.0),
     wn_inverse : float
         ``Wn^-1 = 1000`` (section 6.4.1), i.e. noise gain ``Wn = 1e-3``.
     balance_weights : bool
+    noise : {"both", "theta", "z", "common"}
+        Where the measurement noise enters (see above); ``"both"`` (two channels,
+        m1 = 3) is the default reading, the other three have m1 = p1 = 2.
 
     Returns
     -------
     LPVDesignPlant
-        States ``[theta, z, theta_dot, z_dot, x_W3theta, x_W3z]``; ``nmeas = 2``, ``ncon = 1``.
+        States ``[theta, z, theta_dot, z_dot, x_W3theta, x_W3z]``; inputs
+        ``[w_theta (3), d, noise (2 or 1), N]``; ``nmeas = 2``, ``ncon = 1``.
     """
     from .models.rtac import RTAC
 
@@ -280,4 +297,9 @@ def rtac_lft_plant(params=None, p1_bounds=(0.1, 1.0), p2_bounds=(-20.0, 20.0),
                                 "noise": noise,
                                 "balanced_weights": bool(balance_weights),
                                 "section": "6.4, (6.2.3), Tables 6.1-6.2",
-                                "recommended_options": {"scaling_form": "unit"}})
+                                # measured (benchmarks/lft_results.md): no LFT certificate covers
+                                # Table 6.2 (complex p2 = j w0 p1 makes the cart mode uncontrollable);
+                                # the thesis form at a prescribed gamma 10 with s -> s/10 gives a
+                                # controller that passes the frozen check on the whole box
+                                "recommended_options": {"scaling_form": "thesis", "gamma": 10.0,
+                                                        "frequency_scale": 10.0}})
