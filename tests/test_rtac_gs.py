@@ -140,7 +140,7 @@ def test_pipeline_controller_on_a_grid(rtac, rtac_result):
             worst_norm = max(worst_norm, hinf_norm(cl)[0])
     assert worst_abscissa < -0.01                  # measured -0.0168 (slow cart mode at p1 = 0.1)
     assert worst_norm <= rtac_result.gamma
-    assert worst_norm == pytest.approx(2.41, rel=0.05)   # at p1 = 0.1, p2 ~ -4 (31 x 31 grid: 2.414)
+    assert worst_norm == pytest.approx(2.41, rel=0.05)   # at p1 = 0.1, -7 < p2 < 0 (31 x 31 grid: 2.414)
 
 
 def test_lower_levels_fail_the_frozen_check(rtac):

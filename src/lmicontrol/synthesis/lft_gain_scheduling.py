@@ -107,7 +107,9 @@ class LFTSynthesisOptions:
         ``omega_s`` of the time scaling ``s -> s / omega_s`` (1: none).  ``"auto"``
         takes the geometric mean of the smallest and largest nonzero eigenvalue
         moduli of ``A``.  Missile (measured): succeeds for 100, 150, 200, 300;
-        fails for 1, "auto" (~47), 30, 50, 70 and 1000.
+        fails for 1, "auto" (~47), 30, 50, 70 and 1000.  RTAC (thesis form,
+        gamma = 10): 10, 15, 20 give a controller that passes the frozen check on
+        the box of Table 6.2; 1, 5, 8, 12 do not (``benchmarks/lft_results.md``).
     io_scaling : bool
         Diagonal scaling of controls, measurements and theta channels before
         the LMIs (:func:`_io_scaled_plant`), undone on the controller.
@@ -188,7 +190,9 @@ class LFTSynthesisOptions:
     fallback_solver : str or None
         Tried when ``solver`` raises or returns no solution.  Off by default:
         on the RTAC data Clarabel fails in the unit form and SCS then takes
-        about a minute and returns points that fail the numpy check.
+        about a minute and returns points that fail the numpy check (that
+        problem is infeasible: no LFT certificate covers the RTAC box, see
+        :func:`lmicontrol.lpv_plants.rtac_lft_plant`).
     n_random : int
         Random frozen Theta for the verification (in addition to the corners).
     seed : int
