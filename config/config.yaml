@@ -128,6 +128,8 @@ designs:
                            # (unstable at p1 = 0.1); 8, 9, 10, 12, 14, 16, 20 pass; 10 is mid-band
       frequency_scale: 10.0   # s -> s/10 (cart mode 11.3 rad/s): needed for the reconstruction;
                               # without it only isolated levels (12, 35-50) pass the frozen check
+    noise: both                # measurement-noise reading of the missing Figures 6.8-6.9 (docs/assumptions.md 20):
+                               # both (n on theta and z), theta, z or common
     frozen_theta_deg: 45.0     # Figure 6.10: frozen operating point (theta_dot = 0); not stated in the thesis
     omega_range: [1.0e-2, 1.0e+3]
     simulations:               # Figures 6.11-6.15 (nonlinear RTAC, LFT controller scheduled by p(x))

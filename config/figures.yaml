@@ -41,12 +41,12 @@ figures:
   fig6_7: {number: '6.7', kind: computed, status: implemented, caption: 'Plot of γ v/s θ'}
   fig6_8: {number: '6.8', kind: diagram, status: planned, caption: 'Gain-Scheduled Control of RTAC'}
   fig6_9: {number: '6.9', kind: diagram, status: planned, caption: 'LFT Block diagram of the Augmented Plant'}
-  fig6_10: {number: '6.10', kind: computed, status: planned, caption: 'Open-loop mapping, closed-loop mapping and W_3^{-1}'}
-  fig6_11: {number: '6.11', kind: computed, status: planned, caption: 'Nonlinear simulation to a disturbance $d = \sin 2\pi t$'}
-  fig6_12: {number: '6.12', kind: computed, status: planned, caption: 'Nonlinear simulation to a disturbance $d = \sin 12t$'}
-  fig6_13: {number: '6.13', kind: computed, status: planned, caption: 'Variation of parameter p_2 to a disturbance $d = \sin 12t$'}
-  fig6_14: {number: '6.14', kind: computed, status: planned, caption: 'Nonlinear simulation to an impulse disturbance'}
-  fig6_15: {number: '6.15', kind: computed, status: planned, caption: 'Variation of parameter p_2 to an impulse disturbance'}
+  fig6_10: {number: '6.10', kind: computed, status: implemented, caption: 'Open-loop mapping, closed-loop mapping and W_3^{-1}'}
+  fig6_11: {number: '6.11', kind: computed, status: implemented, caption: 'Nonlinear simulation to a disturbance $d = \sin 2\pi t$'}
+  fig6_12: {number: '6.12', kind: computed, status: implemented, caption: 'Nonlinear simulation to a disturbance $d = \sin 12t$'}
+  fig6_13: {number: '6.13', kind: computed, status: implemented, caption: 'Variation of parameter p_2 to a disturbance $d = \sin 12t$'}
+  fig6_14: {number: '6.14', kind: computed, status: implemented, caption: 'Nonlinear simulation to an impulse disturbance'}
+  fig6_15: {number: '6.15', kind: computed, status: implemented, caption: 'Variation of parameter p_2 to an impulse disturbance'}
   fig7_1: {number: '7.1', kind: diagram, status: planned, caption: 'Missile Control Autopilot'}
   fig7_2: {number: '7.2', kind: computed, status: implemented, caption: 'Parameter trajectories 1 (solid), 2 (dashed)'}
   fig7_3: {number: '7.3', kind: computed, status: implemented, caption: 'Nonlinear simulation of missile over trajectories 1 (solid), 2 (dashed)'}

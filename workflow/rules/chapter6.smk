@@ -205,7 +205,8 @@ rule rtac_gs_plant:
     output:
         plant="results/rtac_gs/plant.npz",
     params:
-        config=config_sections("rtac/parameters", "rtac/gs_parameter_bounds", "designs/rtac_gs/weights"),
+        config=config_sections("rtac/parameters", "rtac/gs_parameter_bounds", "designs/rtac_gs/weights",
+                               "designs/rtac_gs/noise"),
     log:
         "logs/rtac_gs/plant.log",
     conda:

@@ -15,9 +15,11 @@ if w3_inverse["given"] != "inverse" or wn_inverse["given"] != "inverse" or wn_in
 design = rtac_lft_plant(
     RTACParameters.from_config(config["rtac"]["parameters"]), p1_bounds=bounds["p1"], p2_bounds=bounds["p2"],
     w3_inverse_num=(w3_inverse["gain"] * np.poly(w3_inverse["zeros"])).tolist(),
-    w3_inverse_den=np.poly(w3_inverse["poles"]).tolist(), wn_inverse=wn_inverse["gain"])
+    w3_inverse_den=np.poly(w3_inverse["poles"]).tolist(), wn_inverse=wn_inverse["gain"],
+    noise=config["designs"]["rtac_gs"]["noise"])
 box = design.lft.box
 write_statespace(snakemake.output.plant, design.plant, block_sizes=design.block_sizes,
                  nmeas=design.nmeas, ncon=design.ncon, parameter_names=list(box.names),
                  parameter_lower=list(box.lower), parameter_upper=list(box.upper), **design.info,
-                 description="LFT plant (4.3.8): inputs [w_theta, d, n_theta, n_z, N], outputs [z_theta, W3 theta, W3 z, theta, z]")
+                 description=f"LFT plant (4.3.8): inputs [w_theta, {', '.join(design.info['w'])}, N], "
+                             "outputs [z_theta, W3 theta, W3 z, theta, z]")
