@@ -135,7 +135,7 @@ designs:
     simulations:               # Figures 6.11-6.15 (nonlinear RTAC, LFT controller scheduled by p(x))
       sin_2pi:   {disturbance: sine, amplitude: 1.0, omega: 6.283185307179586, t_final: 10.0}
       sin_12:    {disturbance: sine, amplitude: 1.0, omega: 12.0, t_final: 10.0}
-      impulse:   {disturbance: impulse, amplitude: 1.0, t_final: 6.0}   # N s, applied at t = 0
+      impulse:   {disturbance: impulse, amplitude: 1.0, t_final: 10.0}  # N s, applied at t = 0
     integration: {method: trapezoidal, iteration: newton, dt: 1.0e-3}
   missile_gs:              # section 7.3, (7.3.2)-(7.3.3)
     weights:
