@@ -123,9 +123,13 @@ designs:
                            # unit form (whole box) is provably infeasible for Table 6.2 -- at p1 = 0.1
                            # a complex p2 = 1.13j (|theta_2| = 0.057) makes the cart mode at 11.3 rad/s
                            # uncontrollable, so no LFT certificate can cover the box
-      gamma: 10.0          # prescribed level, as in the thesis's gslmi (Appendix A fixes gamma); the
-                           # LMI optimum is 4.45 but controllers built at 4.9-7 fail the frozen check
-                           # (unstable at p1 = 0.1); 8, 9, 10, 12, 14, 16, 20 pass; 10 is mid-band
+      gamma_ladder: [1.1, 1.25, 1.5, 2.0, 2.5, 3.0, 4.0]
+                           # gamma minimized (bisection, gamma_lmi = 4.45), then the controller is built
+                           # at gamma_lmi * f for these factors in order and the first one that passes the
+                           # frozen check (box corners + 200 random points) is kept: the certificate
+                           # (||Theta|| <= 1/gamma) cannot cover the box, so the frozen check decides.
+                           # Rule fixed a priori (geometric-ish ladder, not fitted to the levels that pass)
+                           # (measured: 1.1, 1.25 unstable at p1 = 0.1; 1.5 -> gamma 6.68 passes)
       frequency_scale: 10.0   # s -> s/10 (cart mode 11.3 rad/s): needed for the reconstruction;
                               # without it only isolated levels (12, 35-50) pass the frozen check
     noise: both                # measurement-noise reading of the missing Figures 6.8-6.9 (docs/assumptions.md 20):

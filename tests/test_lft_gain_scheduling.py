@@ -139,6 +139,86 @@ def test_options_are_validated():
         LFTSynthesisOptions(scaling_form="bogus")
     with pytest.raises(ConfigError):
         LFTSynthesisOptions(gamma_backoff=0.9)
+    assert LFTSynthesisOptions(gamma_ladder=[1.5, 2]).gamma_ladder == (1.5, 2.0)   # YAML list
+    for bad in ([1.2, 0.9], 2.0, [float("nan")], ["x"]):
+        with pytest.raises(ConfigError):
+            LFTSynthesisOptions(gamma_ladder=bad)
+
+
+# -- gamma ladder ----------------------------------------------------------------------------
+def _failing_below(monkeypatch, name, gamma_min, exc_type):
+    """Make ``gs.<name>`` (verification or reconstruction) raise for levels below gamma_min."""
+    original = getattr(gs, name)
+    calls = []
+
+    def patched(*args, **kwargs):
+        g = args[5] if name == "verify_gain_scheduled" else args[3]
+        calls.append(g)
+        if g < gamma_min:
+            raise exc_type(f"forced failure at gamma {g:.4g}")
+        return original(*args, **kwargs)
+
+    monkeypatch.setattr(gs, name, patched)
+    return calls
+
+
+def test_gamma_ladder_skips_a_failing_rung(spring, spring_unit, monkeypatch):
+    """First rung fails the frozen check -> skipped, recorded; second rung returned, third not tried."""
+    g_lmi = spring_unit.gamma_lmi
+    calls = _failing_below(monkeypatch, "verify_gain_scheduled", 1.2 * g_lmi, VerificationError)
+    res = lft_gain_scheduled_hinf(spring.plant, spring.block_sizes, 1, 1, scaling_form="unit",
+                                  gamma_ladder=(1.1, 1.25, 2.0), n_random=20)
+    assert res.gamma_lmi == pytest.approx(g_lmi, rel=1e-9)
+    assert res.gamma == pytest.approx(1.25 * g_lmi, rel=1e-12)
+    assert calls == pytest.approx([1.1 * g_lmi, 1.25 * g_lmi], rel=1e-12)
+    ladder = res.info["gamma_ladder"]
+    assert [a["factor"] for a in ladder] == [1.1, 1.25]
+    assert [a["outcome"] for a in ladder] == ["verification_failed", "passed"]
+    assert "forced failure" in ladder[0]["reason"] and ladder[1]["reason"] == ""
+    assert ladder[1]["frozen_worst_norm"] == res.frozen_worst_norm <= res.gamma * (1 + 1e-6)
+    assert res.info["gamma_ladder_factor"] == 1.25
+    assert res.info["certified_theta_radius"] == 1.0
+
+
+def test_gamma_ladder_reconstruction_failure_is_skipped(spring, spring_unit, monkeypatch):
+    g_lmi = spring_unit.gamma_lmi
+    _failing_below(monkeypatch, "_reconstruct", 1.2 * g_lmi, gs.SolverError)
+    res = lft_gain_scheduled_hinf(spring.plant, spring.block_sizes, 1, 1, scaling_form="unit",
+                                  gamma_ladder=(1.1, 1.5), n_random=20)
+    assert [a["outcome"] for a in res.info["gamma_ladder"]] == ["reconstruction_failed", "passed"]
+    assert res.gamma == pytest.approx(1.5 * g_lmi, rel=1e-12)
+
+
+def test_gamma_ladder_exhausted_raises_listing_every_attempt(spring, spring_unit, monkeypatch):
+    from lmicontrol.errors import SolverError
+    g_lmi = spring_unit.gamma_lmi
+    _failing_below(monkeypatch, "verify_gain_scheduled", 10 * g_lmi, VerificationError)
+    with pytest.raises(VerificationError, match=r"factor 1\.1 .*verification_failed.*factor 3 ") as exc:
+        lft_gain_scheduled_hinf(spring.plant, spring.block_sizes, 1, 1, scaling_form="unit",
+                                gamma_ladder=(1.1, 3.0), n_random=5)
+    assert [a["outcome"] for a in exc.value.info["gamma_ladder"]] == ["verification_failed"] * 2
+    monkeypatch.undo()
+    _failing_below(monkeypatch, "_reconstruct", 10 * g_lmi, SolverError)
+    with pytest.raises(SolverError, match=r"no rung of gamma_ladder \(1\.1,\)"):
+        lft_gain_scheduled_hinf(spring.plant, spring.block_sizes, 1, 1, scaling_form="unit",
+                                gamma_ladder=(1.1,), n_random=5)
+
+
+def test_gamma_ladder_rung_equals_backoff(spring, spring_unit):
+    """A ladder (1.1,) builds exactly the controller of gamma_backoff = 1.1 (default, no ladder)."""
+    res = lft_gain_scheduled_hinf(spring.plant, spring.block_sizes, 1, 1, scaling_form="unit",
+                                  gamma_ladder=[1.1])
+    assert res.gamma == spring_unit.gamma
+    assert res.frozen_worst_norm == pytest.approx(spring_unit.frozen_worst_norm, rel=1e-9)
+    np.testing.assert_allclose(np.asarray(res.controller.D), np.asarray(spring_unit.controller.D),
+                               rtol=1e-9, atol=1e-12)
+    assert "gamma_ladder" not in spring_unit.info
+
+
+def test_gamma_ladder_needs_free_gamma(spring):
+    from lmicontrol.errors import ConfigError
+    with pytest.raises(ConfigError, match="gamma_ladder"):
+        lft_gain_scheduled_hinf(spring.plant, spring.block_sizes, 1, 1, gamma=1.0, gamma_ladder=(1.5,))
 
 
 # -- missile (chapter 7) ---------------------------------------------------------------------

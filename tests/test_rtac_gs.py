@@ -10,9 +10,11 @@ What is asserted (all numbers measured here, see ``benchmarks/lft_results.md``):
 * the same argument bounds the thesis form from below (gamma_lmi > 4.03); the
   bisection gives 4.45;
 * the controller of the pipeline (config ``designs/rtac_gs/synthesis``: thesis
-  form, prescribed gamma = 10, s -> s/10) is 6th order and passes the frozen
-  verification on the whole box (corners + 200 random points, seed 20021) with
-  worst frozen norm 2.03.
+  form, s -> s/10, gamma chosen by the a-priori ``gamma_ladder`` (1.1, 1.25, 1.5,
+  2, 2.5, 3, 4) x gamma_lmi): the rungs 1.1 and 1.25 fail the frozen check
+  (unstable at p1 = 0.1), 1.5 (gamma = 6.68) passes on the whole box (corners +
+  200 random points, seed 20021); 6th order, worst frozen norm 5.48 at the corner
+  (p1, p2) = (0.1, 20).
 """
 from pathlib import Path
 
@@ -29,7 +31,8 @@ from lmicontrol.synthesis.lft_gain_scheduling import LFTSynthesisOptions, lft_ga
 
 CONFIG = Path(__file__).resolve().parents[1] / "config" / "config.yaml"
 # The options of config/config.yaml designs/rtac_gs/synthesis (checked below) + the pipeline seed.
-RTAC_GS_OPTIONS = dict(scaling_form="thesis", gamma=10.0, frequency_scale=10.0)
+RTAC_GS_OPTIONS = dict(scaling_form="thesis", gamma_ladder=[1.1, 1.25, 1.5, 2.0, 2.5, 3.0, 4.0],
+                       frequency_scale=10.0)
 SEED = 20021
 
 
@@ -63,6 +66,7 @@ def _frozen_complex(dp, p1, p2):
 def test_config_holds_the_tested_options():
     cfg = yaml.safe_load(CONFIG.read_text())
     assert cfg["designs"]["rtac_gs"]["synthesis"] == RTAC_GS_OPTIONS
+    assert cfg["designs"]["rtac_gs"].get("noise", "both") == "both"      # the plant of the fixture
     assert cfg["numerics"]["random_seed"] == SEED
     assert cfg["rtac"]["gs_parameter_bounds"] == {"p1": [0.1, 1.0], "p2": [-20.0, 20.0]}
 
@@ -112,21 +116,36 @@ def test_unit_form_reports_infeasible(rtac):
                                 scaling_form="unit", n_random=0)
 
 
+def test_pipeline_controller_chosen_by_the_gamma_ladder(rtac, rtac_result):
+    """The first rung of the ladder whose controller passes the frozen check is returned."""
+    res = rtac_result
+    assert res.gamma_lmi == pytest.approx(4.45, rel=0.01)                 # bisection
+    ladder = res.info["gamma_ladder"]
+    assert [a["factor"] for a in ladder] == [1.1, 1.25, 1.5]               # 2.0, ... not tried
+    assert [a["outcome"] for a in ladder] == ["verification_failed", "verification_failed", "passed"]
+    # measured: 1.1 unstable at (p1, p2) = (0.1, -20) (abscissa 9.0), 1.25 at (0.1, 20) (0.0085)
+    assert "theta = [-1.0, -1.0]" in ladder[0]["reason"] and "not internally stable" in ladder[0]["reason"]
+    assert "theta = [-1.0, 1.0]" in ladder[1]["reason"] and "not internally stable" in ladder[1]["reason"]
+    assert res.info["gamma_ladder_factor"] == 1.5
+    assert res.gamma == pytest.approx(1.5 * res.gamma_lmi, rel=1e-12)
+    assert res.gamma == pytest.approx(6.68, rel=0.01)
+
+
 def test_pipeline_controller_verified_on_the_full_box(rtac, rtac_result):
     res = rtac_result
-    assert res.gamma == 10.0 and res.gamma_lmi == 10.0               # prescribed level
     assert res.order == 6
     assert res.block_sizes == [2, 1]
     assert res.frozen_points == 4 + 200
     assert res.frozen_worst_norm <= res.gamma
-    assert res.frozen_worst_norm == pytest.approx(2.026, rel=0.03)
-    assert res.info["certified_theta_radius"] == pytest.approx(0.1)   # thesis form: 1/gamma
+    assert res.frozen_worst_norm == pytest.approx(5.479, rel=0.03)         # measured 5.4787
+    assert res.info["worst_theta"] == [-1.0, 1.0]                          # corner (0.1, 20)
+    assert res.info["certified_theta_radius"] == pytest.approx(1 / res.gamma)   # 0.150: not the box
     K = res.controller
     assert (K.ninputs, K.noutputs) == (2 + 3, 1 + 3)
 
 
 def test_pipeline_controller_on_a_grid(rtac, rtac_result):
-    """Beyond the verification sample: 9 x 9 grid incl. p1 = 0.1, p2 = 0 (LTI optimum there 2.30)."""
+    """Beyond the verification sample: 9 x 9 grid (the 31 x 31 grid gives the same extremes)."""
     from lmicontrol.analysis.verify import closed_loop
     from lmicontrol.analysis.norms import hinf_norm
 
@@ -138,16 +157,30 @@ def test_pipeline_controller_on_a_grid(rtac, rtac_result):
             cl = closed_loop(upper_lft(rtac.plant, Th, r), lower_lft(K, Th, r), rtac.nmeas, rtac.ncon)
             worst_abscissa = max(worst_abscissa, float(np.linalg.eigvals(np.asarray(cl.A)).real.max()))
             worst_norm = max(worst_norm, hinf_norm(cl)[0])
-    assert worst_abscissa < -0.01                  # measured -0.0168 (slow cart mode at p1 = 0.1)
+    assert worst_abscissa < -0.01                  # measured -0.0173 at (p1, p2) = (0.1, 20)
+    assert worst_abscissa == pytest.approx(-0.0173, rel=0.1)
     assert worst_norm <= rtac_result.gamma
-    assert worst_norm == pytest.approx(2.41, rel=0.05)   # at p1 = 0.1, -7 < p2 < 0 (31 x 31 grid: 2.414)
+    assert worst_norm == pytest.approx(5.479, rel=0.03)    # at the corner (0.1, 20)
 
 
-def test_lower_levels_fail_the_frozen_check(rtac):
-    """Built close to gamma_lmi (7 = 1.57 gamma_lmi) the controller is unstable at p1 = 0.1."""
+def test_passing_levels_are_not_a_band(rtac):
+    """Prescribed gamma = 7 (just above the rung 6.68 that passes) is unstable at p1 = 0.1.
+
+    What passes the frozen check is not monotone in gamma, which is why the level is chosen by
+    a rule fixed in advance (the ladder) and not by scanning gamma against the check.
+    """
+    opts = {k: v for k, v in RTAC_GS_OPTIONS.items() if k != "gamma_ladder"}
     with pytest.raises(VerificationError, match=r"theta = \[-1\.0, 1\.0\].*not internally stable"):
         lft_gain_scheduled_hinf(rtac.plant, rtac.block_sizes, rtac.nmeas, rtac.ncon, seed=SEED,
-                                **{**RTAC_GS_OPTIONS, "gamma": 7.0})
+                                gamma=7.0, **opts)
+
+
+def test_exhausted_ladder_reports_every_rung(rtac):
+    """A ladder of the two failing rungs only: VerificationError naming both attempts."""
+    opts = {**RTAC_GS_OPTIONS, "gamma_ladder": (1.1, 1.25)}
+    with pytest.raises(VerificationError, match=r"factor 1\.1 \(gamma 4\.89.*factor 1\.25 \(gamma 5\.56") as exc:
+        lft_gain_scheduled_hinf(rtac.plant, rtac.block_sizes, rtac.nmeas, rtac.ncon, seed=SEED, **opts)
+    assert len(exc.value.info["gamma_ladder"]) == 2
 
 
 @pytest.mark.parametrize("noise, m1", [("both", 3), ("theta", 2), ("z", 2), ("common", 2)])
@@ -161,9 +194,16 @@ def test_noise_readings(noise, m1):
 
 
 def test_single_noise_on_theta_also_verified():
-    """m1 = p1 = 2 with the noise on theta only: the same options give a verified controller."""
+    """m1 = p1 = 2 with the noise on theta only: the same ladder ends on a verified controller.
+
+    Measured: rungs 1.1-3 fail (unstable at p1 = 0.1, or norm > gamma at 1.5), 4 passes.
+    """
     dp = rtac_lft_plant(noise="theta")
     res = lft_gain_scheduled_hinf(dp.plant, dp.block_sizes, dp.nmeas, dp.ncon, seed=SEED,
                                   **RTAC_GS_OPTIONS)
+    assert res.gamma_lmi == pytest.approx(4.45, rel=0.01)
+    assert res.info["gamma_ladder_factor"] == 4.0
+    assert [a["outcome"] for a in res.info["gamma_ladder"]] == ["verification_failed"] * 6 + ["passed"]
     assert res.order == 6
-    assert res.frozen_worst_norm == pytest.approx(2.186, rel=0.03)
+    assert res.frozen_worst_norm <= res.gamma
+    assert res.frozen_worst_norm == pytest.approx(5.421, rel=0.03)

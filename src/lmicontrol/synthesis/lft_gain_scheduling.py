@@ -18,7 +18,10 @@ Algorithm
 3. Verification: every returned controller is checked at the corners of the
    parameter box and at random frozen Theta (seeded): closed loop internally
    stable and H-infinity norm at most gamma; a failure raises
-   :class:`~lmicontrol.errors.VerificationError`.
+   :class:`~lmicontrol.errors.VerificationError`.  With a ``gamma_ladder``
+   (option), steps 2-3 are repeated at ``f * gamma_lmi`` for the factors in
+   order and the first verified controller is returned (needed when the LMI
+   certificate does not cover the box, as for the RTAC in the thesis form).
 
 Scalings of the parameter channels
 ----------------------------------
@@ -66,6 +69,8 @@ the scaled bounded-real lemma used here does not (the missile has m1 = 1, p1 = 2
 """
 from __future__ import annotations
 
+import logging
+import math
 import time
 import warnings
 from dataclasses import dataclass, field, asdict
@@ -80,6 +85,8 @@ from ..lft import theta_matrix, upper_lft, lower_lft
 
 __all__ = ["LFTSynthesisOptions", "LFTGainScheduledResult", "lft_gain_scheduled_hinf",
            "partition_lft_plant", "verify_gain_scheduled"]
+
+_log = logging.getLogger(__name__)
 
 
 # --------------------------------------------------------------------------------------
@@ -97,7 +104,33 @@ class LFTSynthesisOptions:
         normalized box ``||Theta|| <= 1``.
     gamma_backoff : float
         The controller is reconstructed at ``gamma = gamma_backoff * gamma_lmi``
-        (the LMIs are badly conditioned at the optimum).
+        (the LMIs are badly conditioned at the optimum) when ``gamma_ladder`` is
+        empty.  Also sets the reconstruction margin, see ``reconstruction_split``.
+    gamma_ladder : tuple of float
+        Rule, fixed before any controller is looked at, for the level at which the
+        controller is built when gamma is minimized (``gamma=None``; a ladder with a
+        prescribed gamma is a :class:`ConfigError`).  Empty (default): one attempt
+        at ``gamma_backoff * gamma_lmi``, as without the option.  Otherwise, for each
+        factor ``f`` in the given order, the controller is reconstructed at
+        ``gamma = f * gamma_lmi`` (exactly as for a prescribed gamma of that value:
+        ``(R, S, L3, J3)`` at ``gamma / gamma_backoff ** reconstruction_split``) and
+        verified on the frozen parameter box (corners + ``n_random`` points); the
+        first rung whose reconstruction succeeds *and* whose verification passes is
+        returned.  Every attempt -- ``factor``, ``gamma``, ``outcome``
+        (``"passed"``, ``"reconstruction_failed"``, ``"verification_failed"``),
+        ``reason``, ``time`` (and ``frozen_worst_norm`` for the rung returned) --
+        is recorded in ``result.info["gamma_ladder"]``; if no rung passes,
+        :class:`VerificationError` (some rung failed the verification) or
+        :class:`SolverError` (all failed in the reconstruction) lists them all.
+        Why: in the thesis form the LMI certificate covers only
+        ``||Theta|| <= 1/gamma``, which for ``gamma > 1`` is not the parameter box
+        (RTAC: gamma_lmi = 4.45 and no certificate covers the box, see
+        :func:`lmicontrol.lpv_plants.rtac_lft_plant`); whether a controller works
+        on the box is then decided by the frozen-parameter check, not by the LMIs.
+        The ladder makes that choice by a rule stated in advance (the factors are
+        part of the configuration) instead of by trying levels against the check
+        and keeping one.  The returned gamma is the verified frozen bound of the
+        rung, not a certified LPV level.  Factors must be >= 1.
     bisection_rtol : float
         Relative width of the final gamma bracket.
     gamma_upper : float
@@ -108,8 +141,9 @@ class LFTSynthesisOptions:
         takes the geometric mean of the smallest and largest nonzero eigenvalue
         moduli of ``A``.  Missile (measured): succeeds for 100, 150, 200, 300;
         fails for 1, "auto" (~47), 30, 50, 70 and 1000.  RTAC (thesis form,
-        gamma = 10): 10, 15, 20 give a controller that passes the frozen check on
-        the box of Table 6.2; 1, 5, 8, 12 do not (``benchmarks/lft_results.md``).
+        prescribed gamma = 10): 10, 15, 20 give a controller that passes the frozen
+        check on the box of Table 6.2; 1, 5, 8, 12 do not
+        (``benchmarks/lft_results.md``).
     io_scaling : bool
         Diagonal scaling of controls, measurements and theta channels before
         the LMIs (:func:`_io_scaled_plant`), undone on the controller.
@@ -164,12 +198,12 @@ class LFTSynthesisOptions:
         the latter must be strictly positive definite for ``L1`` to exist.
     reconstruction : {"congruence", "x_cl"}
         ``"x_cl"``: the thesis route of section 4.3.1 -- ``X_cl`` from (4.3.17)
-        and the LMI (4.3.21)-(4.3.23) in ``Omega``.  ``"congruence"`` (default):
+        and the LMI (4.3.21)-(4.3.23) in ``Omega`` (default).  ``"congruence"``:
         the same bounded-real LMI after the congruence with
         ``[[R, I], [M^T, 0]]``, affine in transformed controller data and free of
         ``X_cl`` (whose condition number grows like ``||R|| ||S||``); see
-        :func:`_reconstruct_congruence`.  Measured on the missile: the ``x_cl``
-        route fails there (the Omega LMI margin is 1e-11 of ``||Psi||``).
+        :func:`_reconstruct_congruence`.  Measured on the missile: ``"congruence"``
+        fails there, ``"x_cl"`` works (``benchmarks/lft_results.md``).
     scaling_completion : {"balanced", "identity"}
         Choice of ``L1, L2`` in (4.3.18), see :func:`_scaling_L`.
     theta_scaling_bound : float or None
@@ -205,6 +239,7 @@ class LFTSynthesisOptions:
 
     scaling_form: str = "thesis"
     gamma_backoff: float = 1.1
+    gamma_ladder: tuple = ()
     bisection_rtol: float = 2e-3
     gamma_upper: float = 1.0
     gamma_max: float = 1e6
@@ -240,6 +275,14 @@ class LFTSynthesisOptions:
             raise ConfigError(f"scaling_form must be 'thesis' or 'unit', not {self.scaling_form!r}")
         if not self.gamma_backoff >= 1.0:
             raise ConfigError("gamma_backoff must be >= 1")
+        if isinstance(self.gamma_ladder, (int, float, str)) or self.gamma_ladder is None:
+            raise ConfigError(f"gamma_ladder must be a sequence of factors, not {self.gamma_ladder!r}")
+        try:
+            self.gamma_ladder = tuple(float(f) for f in self.gamma_ladder)
+        except (TypeError, ValueError) as exc:
+            raise ConfigError(f"gamma_ladder must be a sequence of numbers: {exc}") from exc
+        if not all(math.isfinite(f) and f >= 1.0 for f in self.gamma_ladder):
+            raise ConfigError(f"gamma_ladder factors must be finite and >= 1, got {self.gamma_ladder}")
         if self.verify_crosscheck not in ("corners", "all", "none"):
             raise ConfigError("verify_crosscheck must be 'corners', 'all' or 'none'")
         if not (isinstance(self.frequency_scale, str) and self.frequency_scale == "auto"):
@@ -257,7 +300,9 @@ class LFTGainScheduledResult:
         ``K(s)``, inputs ``[y (p2), theta-channel (r)]``, outputs
         ``[u (m2), theta-channel (r)]`` (4.3.13); scheduled as ``u = F_l(K, Theta) y``.
     gamma : float
-        Performance level the controller was built for and verified against.
+        Performance level the controller was built for and verified against
+        (``gamma_lmi`` times the ``gamma_backoff`` or the chosen ``gamma_ladder``
+        factor, or the prescribed gamma).
     gamma_lmi : float
         Optimal gamma of the LMIs (4.3.9)-(4.3.12) (upper end of the bisection bracket).
     order : int
@@ -270,7 +315,9 @@ class LFTGainScheduledResult:
         Number of frozen Theta checked (corners + random).
     info : dict
         Timings, solver data, conditioning, scaling form, the certified
-        ``||Theta||`` radius, the frozen Theta of the worst norm, ...
+        ``||Theta||`` radius, the frozen Theta of the worst norm, ...; with a
+        ``gamma_ladder``, ``"gamma_ladder"`` (every attempt) and
+        ``"gamma_ladder_factor"`` (the factor returned).
     """
 
     controller: control.StateSpace
@@ -1063,7 +1110,8 @@ def lft_gain_scheduled_hinf(P, block_sizes, nmeas: int, ncon: int, gamma: float 
         Prescribed performance level.  If given, the LMIs are solved at this
         gamma (no bisection) and an infeasible gamma raises
         :class:`InfeasibleError`; if None, gamma is minimized and the controller
-        built at ``gamma_backoff * gamma_lmi``.
+        built at ``gamma_backoff * gamma_lmi``, or at the first rung
+        ``f * gamma_lmi`` of ``gamma_ladder`` that gives a verified controller.
     options : LFTSynthesisOptions, optional
     **option_overrides
         Fields of :class:`LFTSynthesisOptions` (e.g. ``frequency_scale=100``).
@@ -1080,7 +1128,8 @@ def lft_gain_scheduled_hinf(P, block_sizes, nmeas: int, ncon: int, gamma: float 
     SolverError
         The solver failed or the reconstruction is numerically impossible.
     VerificationError
-        The controller fails the frozen-parameter verification.
+        The controller fails the frozen-parameter verification (with a
+        ``gamma_ladder``: no rung passes; the message lists every attempt).
     """
     t_start = time.perf_counter()
     opt = options or LFTSynthesisOptions()
@@ -1103,6 +1152,10 @@ def lft_gain_scheduled_hinf(P, block_sizes, nmeas: int, ncon: int, gamma: float 
     info = dict(scaling_form=opt.scaling_form, frequency_scale=omega_s, solver=opt.solver,
                 options=asdict(opt), bisection=[])
 
+    if gamma is not None and opt.gamma_ladder:
+        raise ConfigError("gamma_ladder is a rule for choosing gamma after the bisection: "
+                          "use it with gamma=None, not with a prescribed gamma")
+
     t0 = time.perf_counter()
     if gamma is not None:
         gamma = float(gamma)
@@ -1118,23 +1171,92 @@ def lft_gain_scheduled_hinf(P, block_sizes, nmeas: int, ncon: int, gamma: float 
                 f"LFT gain scheduling: the LMIs (4.3.9)-(4.3.12) are infeasible at gamma = {gamma:.6g} "
                 f"(last solver status: {status}); increase gamma or call with gamma=None to "
                 "compute the optimal level")
-        gamma_lmi = gamma_used = gamma
+        gamma_lmi = gamma
     else:
         gamma_lmi = _minimize_gamma(lmis, opt, info)
-        gamma_used = opt.gamma_backoff * gamma_lmi
     info["time_lmi"] = time.perf_counter() - t0
+    info["certified_theta_radius_lmi"] = 1.0 if opt.scaling_form == "unit" else 1.0 / gamma_lmi
+    ctx = dict(gamma_lmi=gamma_lmi, P=P, Ps=Ps, lmis=lmis, block_sizes=block_sizes, nmeas=nmeas, ncon=ncon, opt=opt,
+               omega_s=omega_s, u_scale=u_scale, y_scale=y_scale)
 
+    if not opt.gamma_ladder:
+        # Prescribed gamma, or gamma_backoff * gamma_lmi: one attempt, its errors propagate.
+        gamma_used = gamma if gamma is not None else opt.gamma_backoff * gamma_lmi
+        K, k, ver = _controller_at(gamma_used, check_rs=gamma is not None, info=info, **ctx)
+    else:
+        # gamma ladder: the first rung gamma_lmi * f whose controller is reconstructed and
+        # passes the frozen verification is returned; every attempt is recorded.
+        attempts = []
+        info["gamma_ladder"] = attempts
+        chosen = None
+        for f in opt.gamma_ladder:
+            g = f * gamma_lmi
+            info_f = dict(info)
+            info_f.pop("gamma_ladder")
+            ta = time.perf_counter()
+            rec = dict(factor=f, gamma=g)
+            try:
+                K, k, ver = _controller_at(g, check_rs=True, info=info_f, **ctx)
+            except VerificationError as exc:
+                rec.update(outcome="verification_failed", reason=str(exc))
+            except (SolverError, InfeasibleError, np.linalg.LinAlgError) as exc:
+                rec.update(outcome="reconstruction_failed", reason=f"{type(exc).__name__}: {exc}")
+                for key in ("omega_best_margin_relative", "omega_lmi_max_eig"):
+                    if key in info_f:
+                        rec[key] = info_f[key]
+            else:
+                rec.update(outcome="passed", reason="", frozen_worst_norm=ver["worst_norm"],
+                           worst_theta=ver["worst_theta"], order=k)
+                chosen = (g, K, k, ver, info_f)
+            rec["time"] = time.perf_counter() - ta
+            attempts.append(rec)
+            _log.info("gamma ladder: factor %g, gamma %.6g: %s %s", f, g, rec["outcome"], rec["reason"])
+            if chosen is not None:
+                break
+        if chosen is None:
+            listing = "; ".join(f"factor {a['factor']:g} (gamma {a['gamma']:.6g}): {a['outcome']}: "
+                                f"{a['reason']}" for a in attempts)
+            msg = (f"LFT gain scheduling: no rung of gamma_ladder {tuple(opt.gamma_ladder)} above "
+                   f"gamma_lmi = {gamma_lmi:.6g} gives a verified controller -- {listing}")
+            exc_cls = VerificationError if any(a["outcome"] == "verification_failed" for a in attempts) \
+                else SolverError
+            err = exc_cls(msg)
+            err.info = info
+            raise err
+        gamma_used, K, k, ver, info_f = chosen
+        info_f["gamma_ladder"] = attempts
+        info_f["gamma_ladder_factor"] = attempts[-1]["factor"]
+        info = info_f
+
+    info["worst_theta"] = ver["worst_theta"]
+    info["certified_theta_radius"] = 1.0 if opt.scaling_form == "unit" else 1.0 / gamma_used
+    info["time_total"] = time.perf_counter() - t_start
+    return LFTGainScheduledResult(controller=K, gamma=gamma_used, gamma_lmi=gamma_lmi, order=k,
+                                  block_sizes=block_sizes, frozen_worst_norm=ver["worst_norm"],
+                                  frozen_points=ver["points"], info=info)
+
+
+def _controller_at(gamma_used, *, gamma_lmi, P, Ps, lmis, block_sizes, nmeas, ncon, opt, omega_s,
+                   u_scale, y_scale, info, check_rs):
+    """Reconstruct (section 4.3.1) and verify the controller at the level ``gamma_used``.
+
+    ``Ps``/``lmis``: the (time- and io-) scaled plant and its LMIs, before rebalancing
+    (they are not modified).  ``(R, S, L3, J3)`` are computed at ``gamma_rs = gamma_used /
+    gamma_backoff ** reconstruction_split``; with ``check_rs``, ``gamma_used`` if that is
+    infeasible.  Returns ``(K, k, verification dict)``; raises SolverError / VerificationError.
+    """
     # Well-conditioned (R, S, L3, J3) at gamma_rs < gamma_used, in rebalanced coordinates.
     # Solving the characterization LMIs strictly below the level used in Psi (4.3.22)
     # gives the Omega LMI (4.3.21) a margin proportional to gamma_used - gamma_rs.
     t0 = time.perf_counter()
     gamma_rs = gamma_used / opt.gamma_backoff ** opt.reconstruction_split
-    if gamma is not None:
+    if check_rs and gamma_rs != gamma_used:
         ok, _, _ = lmis.solve(gamma_rs, minimize_kappa=False)
         if not ok:
             gamma_rs = gamma_used
     info["gamma_rs"] = gamma_rs
     info["rebalance_kappa"] = []
+    parts = lmis.p
     for _ in range(opt.rebalance_iterations):
         ok, vals, status = lmis.solve(gamma_rs, minimize_kappa=True)
         if not ok:
@@ -1201,12 +1323,7 @@ def lft_gain_scheduled_hinf(P, block_sizes, nmeas: int, ncon: int, gamma: float 
     ver = verify_gain_scheduled(P, K, block_sizes, nmeas, ncon, gamma_used, n_random=opt.n_random,
                                 seed=opt.seed, rtol=opt.verify_rtol, crosscheck=opt.verify_crosscheck)
     info["time_verification"] = time.perf_counter() - t0
-    info["worst_theta"] = ver["worst_theta"]
-    info["certified_theta_radius"] = 1.0 if opt.scaling_form == "unit" else 1.0 / gamma_used
-    info["time_total"] = time.perf_counter() - t_start
-    return LFTGainScheduledResult(controller=K, gamma=gamma_used, gamma_lmi=gamma_lmi, order=k,
-                                  block_sizes=block_sizes, frozen_worst_norm=ver["worst_norm"],
-                                  frozen_points=ver["points"], info=info)
+    return K, k, ver
 
 
 def _minimize_gamma(lmis: _CharacterizationLMIs, opt: LFTSynthesisOptions, info) -> float:
