@@ -299,7 +299,7 @@ def rtac_lft_plant(params=None, p1_bounds=(0.1, 1.0), p2_bounds=(-20.0, 20.0),
                                 "section": "6.4, (6.2.3), Tables 6.1-6.2",
                                 # measured (benchmarks/lft_results.md): no LFT certificate covers
                                 # Table 6.2 (complex p2 = j w0 p1 makes the cart mode uncontrollable);
-                                # the thesis form at a prescribed gamma 10 with s -> s/10 gives a
+                                # the thesis form with s -> s/10 and an a-priori gamma ladder gives a
                                 # controller that passes the frozen check on the whole box
-                                "recommended_options": {"scaling_form": "thesis", "gamma": 10.0,
-                                                        "frequency_scale": 10.0}})
+                                "recommended_options": {"scaling_form": "thesis", "frequency_scale": 10.0,
+                                                        "gamma_ladder": [1.1, 1.25, 1.5, 2.0, 2.5, 3.0, 4.0]}})

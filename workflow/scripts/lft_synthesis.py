@@ -31,4 +31,8 @@ write_json(snakemake.output.metrics, {
     "frozen_worst_norm": result.frozen_worst_norm,
     "frozen_points": result.frozen_points,
     "plant_states": int(plant.nstates),
+    # the gamma-ladder attempts, if a ladder was configured (no timings: results must be deterministic)
+    "gamma_ladder": [{"factor": a["factor"], "gamma": a["gamma"], "outcome": a["outcome"]}
+                     for a in result.info.get("gamma_ladder", [])],
+    "gamma_ladder_factor": result.info.get("gamma_ladder_factor"),
 })
