@@ -17,10 +17,13 @@ convention = ("u = F_l(K, Theta) y (positive feedback); K inputs [y, theta-chann
               "outputs [u, theta-channel]; Theta = blockdiag(theta_i I_ri), theta normalized to [-1, 1]")
 box = {key: meta[key] for key in ("parameter_names", "parameter_lower", "parameter_upper")}
 write_statespace(snakemake.output.controller, result.controller, feedback=convention, gamma=result.gamma,
-                 block_sizes=result.block_sizes, nmeas=meta["nmeas"], ncon=meta["ncon"], **box)
+                 block_sizes=result.block_sizes, r=int(sum(result.block_sizes)), nmeas=meta["nmeas"],
+                 ncon=meta["ncon"], theta_normalization="theta_i = (p_i - centre_i) / half_width_i, |theta_i| <= 1",
+                 **box)
 write_mat(snakemake.output.mat, {"A": result.controller.A, "B": result.controller.B, "C": result.controller.C,
                                  "D": result.controller.D, "gamma": result.gamma,
-                                 "block_sizes": result.block_sizes, "feedback": convention,
+                                 "block_sizes": result.block_sizes, "r": int(sum(result.block_sizes)),
+                                 "feedback": convention,
                                  "parameter_lower": meta["parameter_lower"],
                                  "parameter_upper": meta["parameter_upper"]})
 write_json(snakemake.output.metrics, {

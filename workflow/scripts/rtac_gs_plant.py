@@ -18,7 +18,7 @@ design = rtac_lft_plant(
     w3_inverse_den=np.poly(w3_inverse["poles"]).tolist(), wn_inverse=wn_inverse["gain"],
     noise=config["designs"]["rtac_gs"]["noise"])
 box = design.lft.box
-write_statespace(snakemake.output.plant, design.plant, block_sizes=design.block_sizes,
+write_statespace(snakemake.output.plant, design.plant, block_sizes=design.block_sizes, r=design.lft.r,
                  nmeas=design.nmeas, ncon=design.ncon, parameter_names=list(box.names),
                  parameter_lower=list(box.lower), parameter_upper=list(box.upper), **design.info,
                  description=f"LFT plant (4.3.8): inputs [w_theta, {', '.join(design.info['w'])}, N], "
