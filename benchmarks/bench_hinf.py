@@ -15,33 +15,37 @@ Target: one synthesis of the manipulator problem under 2 s.
 from __future__ import annotations
 
 import argparse
+import copy
 import platform
 import time
+from pathlib import Path
 
 import numpy as np
 import control
 
 from lmicontrol.errors import LmiControlError
-from lmicontrol.interconnect import mixed_sensitivity_plant, weighted_disturbance_plant
-from lmicontrol.models.manipulator import TwoLinkManipulator
-from lmicontrol.models.rtac import RTAC
+from lmicontrol.case_studies import manip_hinf_problem, rtac_hinf_problem
+from lmicontrol.config import load_config
 from lmicontrol.synthesis.hinf_lmi import hinfsyn_lmi
 from lmicontrol.synthesis.riccati import hinfsyn_riccati
-from lmicontrol.weights import Weight
 
 
-def manipulator_plant(q2=np.pi):
-    G = TwoLinkManipulator().linearize(0.0, q2)
-    W1 = Weight(tuple(np.polymul([1, 0.7826], [1, 0.7826])),
-                tuple(1.25 * np.polymul([1, 0.007], [1, 0.007])), "W1")
-    W2 = Weight((1.0, 10.0), (1e-4, 1e-4 * 1e7), "W2")
-    W3 = Weight((1.0, 1.0, 0.25), (25.0,), "W3")
-    return mixed_sensitivity_plant(G, W1, W2, W3)
+CONFIG = load_config(Path(__file__).resolve().parents[1] / "config" / "config.yaml")
+
+
+def manipulator_plant(q2_deg=None):
+    """The pipeline's mixed-sensitivity plant of section 5.4.1 (optionally at another q2)."""
+    config = copy.deepcopy(CONFIG)
+    if q2_deg is not None:
+        config["designs"]["manip_hinf"]["q2_deg"] = q2_deg
+    _, plant, sizes = manip_hinf_problem(config)
+    return plant, sizes
 
 
 def rtac_plant():
-    G = RTAC().linearize(np.pi / 4)
-    return weighted_disturbance_plant(G, 1, Weight((5.0,), (1.0,), "W2"), Weight((0.1, 1.0), (1.0, 0.1), "W3"))
+    """The pipeline's RTAC plant of section 6.3 at the design angle."""
+    _, plant, sizes = rtac_hinf_problem(CONFIG, CONFIG["designs"]["rtac_hinf"]["theta_deg"])
+    return plant, sizes
 
 
 def regular_plant(seed=0):

@@ -36,3 +36,32 @@ def rtac_hinf_problem(config: dict, theta_deg: float):
     w = design_weights(config, "rtac_hinf")
     plant, sizes = weighted_disturbance_plant(linear, 1, w["W2"], w["W3"])
     return linear, plant, sizes
+
+
+def lft_controller_box(meta: dict):
+    """The parameter box stored with a cached LFT plant or controller (``lft_synthesis`` metadata)."""
+    from .lft import ParameterBox
+    return ParameterBox(tuple(meta["parameter_names"]), tuple(meta["parameter_lower"]),
+                        tuple(meta["parameter_upper"]))
+
+
+def scheduled_lft_controller(controller, meta: dict, scheduling):
+    """Simulator controller ``u = F_l(K, Theta(p)) y`` (4.3.6) for a cached LFT controller.
+
+    ``scheduling(t, x, y)`` returns the *physical* parameters ``p``; they are
+    normalized with the box stored in ``meta``.
+    """
+    from .lft import theta_matrix, scheduled_controller_matrices
+    from .simulation import ScheduledController
+    box, blocks = lft_controller_box(meta), meta["block_sizes"]
+    r = int(sum(blocks))
+    return ScheduledController(
+        lambda p: scheduled_controller_matrices(controller, theta_matrix(box.normalize(p), blocks), r),
+        scheduling=scheduling)
+
+
+def frozen_lft_controller(controller, meta: dict, p):
+    """LTI controller ``F_l(K, Theta(p))`` frozen at the physical parameters ``p``."""
+    from .lft import theta_matrix, lower_lft
+    blocks = meta["block_sizes"]
+    return lower_lft(controller, theta_matrix(lft_controller_box(meta).normalize(p), blocks), int(sum(blocks)))

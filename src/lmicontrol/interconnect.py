@@ -72,6 +72,38 @@ def improper_weight_times_plant(weight: Weight, plant: control.StateSpace):
     return C_x + Dr @ C, D_u + Dr @ D, Ar, Br @ C, Br @ D, Cr
 
 
+def _assemble_generalized_plant(plant_blocks, z_rows, y_row) -> control.StateSpace:
+    """State-space generalized plant from blocks driven by the plant state.
+
+    ``plant_blocks[0] = (A_G, Bw_G, Bu_G, None)`` is the plant itself; every
+    further block ``(A_i, Bw_i, Bu_i, F_i)`` has ``x_i' = A_i x_i + F_i x_G +
+    Bw_i w + Bu_i u`` (``F_i`` None for no coupling).  Each output row group is
+    ``(C_xG, {block index: C_block}, D_w, D_u)``; ``y_row`` is
+    ``(C_xG, D_w, D_u)``.  Inputs ``[w, u]``, outputs ``[z, y]``.
+    """
+    n = plant_blocks[0][0].shape[0]
+    offsets = np.concatenate([[0], np.cumsum([blk[0].shape[0] for blk in plant_blocks])]).astype(int)
+    N = int(offsets[-1])
+    A = np.zeros((N, N))
+    for i, (A_i, _, _, from_xg) in enumerate(plant_blocks):
+        A[offsets[i]:offsets[i + 1], offsets[i]:offsets[i + 1]] = A_i
+        if from_xg is not None:
+            A[offsets[i]:offsets[i + 1], :n] = from_xg
+    Bw = np.vstack([blk[1] for blk in plant_blocks])
+    Bu = np.vstack([blk[2] for blk in plant_blocks])
+    C_rows, Dw_rows, Du_rows = [], [], []
+    for C_xg, blocks, D_w, D_u in [*z_rows, (y_row[0], {}, y_row[1], y_row[2])]:
+        row = np.zeros((C_xg.shape[0], N))
+        row[:, :n] = C_xg
+        for i, C_block in blocks.items():
+            row[:, offsets[i]:offsets[i + 1]] = C_block
+        C_rows.append(row)
+        Dw_rows.append(D_w)
+        Du_rows.append(D_u)
+    return control.ss(A, np.hstack([Bw, Bu]), np.vstack(C_rows),
+                      np.hstack([np.vstack(Dw_rows), np.vstack(Du_rows)]))
+
+
 def mixed_sensitivity_plant(plant: control.StateSpace, W1: Weight | None = None,
                             W2: Weight | None = None, W3: Weight | None = None):
     """Generalized plant of the mixed-sensitivity problem ``||[W1 S; W2 K S; W3 T]||_inf`` (section 5.4.1).
@@ -86,72 +118,31 @@ def mixed_sensitivity_plant(plant: control.StateSpace, W1: Weight | None = None,
     """
     Ag, Bg, Cg, Dg = _abcd(plant)
     n, p, m = Ag.shape[0], Cg.shape[0], Bg.shape[1]
-    blocks_A, rows_Bw, rows_Bu = [Ag], [np.zeros((n, p))], [Bg]
-    state_coupling = []  # (row-block index, matrix acting on x_G)
-    z_rows = []          # (C on x_G, {block: C}, D_w, D_u)
-
-    def add_block(A, Bw, Bu, from_xg=None):
-        blocks_A.append(A)
-        rows_Bw.append(Bw)
-        rows_Bu.append(Bu)
-        state_coupling.append((len(blocks_A) - 1, from_xg))
-        return len(blocks_A) - 1
-
+    blocks = [(Ag, np.zeros((n, p)), Bg, None)]
+    z_rows = []
     if W1 is not None:
         A1, B1, C1, D1 = _block_diag_weight(W1, p)
         # x1' = A1 x1 + B1 (w - Cg xg - Dg u)
-        k = add_block(A1, B1, -B1 @ Dg, -B1 @ Cg)
-        z_rows.append((-D1 @ Cg, {k: C1}, D1, -D1 @ Dg))
+        blocks.append((A1, B1, -B1 @ Dg, -B1 @ Cg))
+        z_rows.append((-D1 @ Cg, {len(blocks) - 1: C1}, D1, -D1 @ Dg))
     if W2 is not None:
         A2, B2, C2, D2 = _block_diag_weight(W2, m)
-        k = add_block(A2, np.zeros((A2.shape[0], p)), B2, None)
-        z_rows.append((np.zeros((m, n)), {k: C2}, np.zeros((m, p)), D2))
+        blocks.append((A2, np.zeros((A2.shape[0], p)), B2, None))
+        z_rows.append((np.zeros((m, n)), {len(blocks) - 1: C2}, np.zeros((m, p)), D2))
     if W3 is not None:
         if W3.is_proper:
             A3, B3, C3, D3 = _block_diag_weight(W3, p)
-            k = add_block(A3, np.zeros((A3.shape[0], p)), B3 @ Dg, B3 @ Cg)
-            z_rows.append((D3 @ Cg, {k: C3}, np.zeros((p, p)), D3 @ Dg))
+            blocks.append((A3, np.zeros((A3.shape[0], p)), B3 @ Dg, B3 @ Cg))
+            z_rows.append((D3 @ Cg, {len(blocks) - 1: C3}, np.zeros((p, p)), D3 @ Dg))
         else:
             C_x, D_u, Ar, Brx, Bru, Cr = improper_weight_times_plant(W3, plant)
-            blocks = {}
+            remainder = {}
             if Ar.shape[0]:
-                k = add_block(Ar, np.zeros((Ar.shape[0], p)), Bru, Brx)
-                blocks = {k: Cr}
-            z_rows.append((C_x, blocks, np.zeros((p, p)), D_u))
-
-    sizes_x = [blk.shape[0] for blk in blocks_A]
-    offsets = np.concatenate([[0], np.cumsum(sizes_x)])
-    N = int(offsets[-1])
-    A = np.zeros((N, N))
-    for i, blk in enumerate(blocks_A):
-        A[offsets[i]:offsets[i + 1], offsets[i]:offsets[i + 1]] = blk
-    for i, from_xg in state_coupling:
-        if from_xg is not None:
-            A[offsets[i]:offsets[i + 1], :n] = from_xg
-    Bw = np.vstack(rows_Bw)
-    Bu = np.vstack(rows_Bu)
-
-    C_rows, Dw_rows, Du_rows = [], [], []
-    for C_xg, blocks, D_w, D_u in z_rows:
-        row = np.zeros((C_xg.shape[0], N))
-        row[:, :n] = C_xg
-        for i, Cb in blocks.items():
-            row[:, offsets[i]:offsets[i + 1]] = Cb
-        C_rows.append(row)
-        Dw_rows.append(D_w)
-        Du_rows.append(D_u)
-    # y = w - G u
-    y_row = np.zeros((p, N))
-    y_row[:, :n] = -Cg
-    C_rows.append(y_row)
-    Dw_rows.append(np.eye(p))
-    Du_rows.append(-Dg)
-
-    C = np.vstack(C_rows)
-    D = np.hstack([np.vstack(Dw_rows), np.vstack(Du_rows)])
-    n_z = C.shape[0] - p
-    P = control.ss(A, np.hstack([Bw, Bu]), C, D)
-    return P, {"n_w": p, "n_u": m, "n_z": n_z, "n_y": p}
+                blocks.append((Ar, np.zeros((Ar.shape[0], p)), Bru, Brx))
+                remainder = {len(blocks) - 1: Cr}
+            z_rows.append((C_x, remainder, np.zeros((p, p)), D_u))
+    P = _assemble_generalized_plant(blocks, z_rows, (-Cg, np.eye(p), -Dg))   # y = w - G u
+    return P, {"n_w": p, "n_u": m, "n_z": P.noutputs - p, "n_y": p}
 
 
 def weighted_disturbance_plant(plant: control.StateSpace, n_disturbance: int,
@@ -168,44 +159,17 @@ def weighted_disturbance_plant(plant: control.StateSpace, n_disturbance: int,
     Bd, Bu = B[:, :n_disturbance], B[:, n_disturbance:]
     Dd, Du = D[:, :n_disturbance], D[:, n_disturbance:]
     m = Bu.shape[1]
-    blocks = [(A, Bd, Bu)]
-    couplings = [None]
-    z_specs = []
+    blocks = [(A, Bd, Bu, None)]
+    z_rows = []
     if W_control is not None:
         A2, B2, C2, D2 = _block_diag_weight(W_control, m)
-        blocks.append((A2, np.zeros((A2.shape[0], n_disturbance)), B2))
-        couplings.append(None)
-        z_specs.append((np.zeros((m, n)), len(blocks) - 1, C2, np.zeros((m, n_disturbance)), D2))
+        blocks.append((A2, np.zeros((A2.shape[0], n_disturbance)), B2, None))
+        z_rows.append((np.zeros((m, n)), {len(blocks) - 1: C2}, np.zeros((m, n_disturbance)), D2))
     if W_output is not None:
         A3, B3, C3, D3 = _block_diag_weight(W_output, p)
-        blocks.append((A3, B3 @ Dd, B3 @ Du))
-        couplings.append(B3 @ C)
-        z_specs.append((D3 @ C, len(blocks) - 1, C3, D3 @ Dd, D3 @ Du))
-    sizes = [b[0].shape[0] for b in blocks]
-    off = np.concatenate([[0], np.cumsum(sizes)])
-    N = int(off[-1])
-    Abig = np.zeros((N, N))
-    for i, (Ai, _, _) in enumerate(blocks):
-        Abig[off[i]:off[i + 1], off[i]:off[i + 1]] = Ai
-        if couplings[i] is not None:
-            Abig[off[i]:off[i + 1], :n] = couplings[i]
-    Bw = np.vstack([b[1] for b in blocks])
-    Bu_big = np.vstack([b[2] for b in blocks])
-    C_rows, Dw_rows, Du_rows = [], [], []
-    for C_x, i, Cb, D_w, D_u in z_specs:
-        row = np.zeros((C_x.shape[0], N))
-        row[:, :n] = C_x
-        row[:, off[i]:off[i + 1]] = Cb
-        C_rows.append(row)
-        Dw_rows.append(D_w)
-        Du_rows.append(D_u)
-    y_row = np.zeros((p, N))
-    y_row[:, :n] = C
-    C_rows.append(y_row)
-    Dw_rows.append(Dd)
-    Du_rows.append(Du)
-    P = control.ss(Abig, np.hstack([Bw, Bu_big]), np.vstack(C_rows),
-                   np.hstack([np.vstack(Dw_rows), np.vstack(Du_rows)]))
+        blocks.append((A3, B3 @ Dd, B3 @ Du, B3 @ C))
+        z_rows.append((D3 @ C, {len(blocks) - 1: C3}, D3 @ Dd, D3 @ Du))
+    P = _assemble_generalized_plant(blocks, z_rows, (C, Dd, Du))
     return P, {"n_w": n_disturbance, "n_u": m, "n_z": P.noutputs - p, "n_y": p}
 
 

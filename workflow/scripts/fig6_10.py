@@ -2,21 +2,18 @@
 import numpy as np
 
 from lmicontrol.pipeline import setup_script
-from lmicontrol.case_studies import rtac, design_weights
+from lmicontrol.case_studies import rtac, design_weights, frozen_lft_controller
 from lmicontrol.io import read_statespace
-from lmicontrol.lft import ParameterBox, theta_matrix, lower_lft
 from lmicontrol.interconnect import disturbance_closed_loop
 from lmicontrol.plotting import new_figure, save_figure, sigma, magnitude_db, frequency_axis
 
 config = setup_script(snakemake)
 design = config["designs"]["rtac_gs"]
 controller, meta = read_statespace(snakemake.input.controller)
-box = ParameterBox(tuple(meta["parameter_names"]), tuple(meta["parameter_lower"]), tuple(meta["parameter_upper"]))
 theta0 = np.deg2rad(design["frozen_theta_deg"])
 linear = rtac(config).linearize(theta0)
 p_frozen = np.array([np.cos(theta0), 0.0])
-frozen_controller = lower_lft(controller, theta_matrix(box.normalize(p_frozen), meta["block_sizes"]),
-                              int(sum(meta["block_sizes"])))
+frozen_controller = frozen_lft_controller(controller, meta, p_frozen)
 closed = disturbance_closed_loop(linear, frozen_controller, 1)[:2, :]
 lo, hi = design["omega_range"]
 omega = np.logspace(np.log10(lo), np.log10(hi), config["plots"]["frequency_points"])

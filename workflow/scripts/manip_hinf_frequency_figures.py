@@ -6,8 +6,7 @@ fig5_9 / fig5_10: S / T at several q2 with the same controller.
 import numpy as np
 
 from lmicontrol.pipeline import setup_script
-from lmicontrol.case_studies import manipulator
-from lmicontrol.weights import weight_from_spec
+from lmicontrol.case_studies import manipulator, design_weights
 from lmicontrol.io import read_statespace
 from lmicontrol.interconnect import feedback_loops
 from lmicontrol.plotting import new_figure, save_figure, sigma, magnitude_db, frequency_axis
@@ -18,7 +17,7 @@ fig_name = snakemake.wildcards.fig
 robot = manipulator(config)
 controller, _ = read_statespace(snakemake.input.controller)
 design_plant, _ = read_statespace(snakemake.input.linear)
-weights = {name: weight_from_spec(spec, name) for name, spec in design["weights"].items()}
+weights = design_weights(config, "manip_hinf")
 lo, hi = design["analysis"]["omega_range"]
 omega = np.logspace(np.log10(lo), np.log10(hi), config["plots"]["frequency_points"])
 fig, ax = new_figure()

@@ -8,9 +8,9 @@ import numpy as np
 
 from lmicontrol.pipeline import setup_script
 from lmicontrol.io import read_statespace, write_npz, write_json
-from lmicontrol.lft import ParameterBox, theta_matrix, scheduled_controller_matrices
+from lmicontrol.case_studies import lft_controller_box, scheduled_lft_controller
 from lmicontrol.models import MissileModel
-from lmicontrol.simulation import ScheduledController, simulate_closed_loop
+from lmicontrol.simulation import simulate_closed_loop
 from lmicontrol.trajectories import missile_trajectories
 from lmicontrol.analysis.responses import settling_time
 
@@ -18,16 +18,14 @@ config = setup_script(snakemake)
 design = config["designs"]["missile_gs"]
 settings = design["simulation"]
 controller, meta = read_statespace(snakemake.input.controller)
-box = ParameterBox(tuple(meta["parameter_names"]), tuple(meta["parameter_lower"]), tuple(meta["parameter_upper"]))
-r = int(sum(meta["block_sizes"]))
+box = lft_controller_box(meta)
 missile = MissileModel(config["missile"]["parameter_bounds"]["Z_alpha"], config["missile"]["parameter_bounds"]["M_alpha"])
 step = settings["reference_step"]
 
 arrays, metrics = {}, {}
 for name, trajectory in missile_trajectories(design).items():
-    scheduled = ScheduledController(
-        lambda p: scheduled_controller_matrices(controller, theta_matrix(box.normalize(p), meta["block_sizes"]), r),
-        scheduling=lambda t, x, y, trajectory=trajectory: np.array(trajectory(t), float))
+    scheduled = scheduled_lft_controller(controller, meta,
+                                         lambda t, x, y, trajectory=trajectory: np.array(trajectory(t), float))
     result = simulate_closed_loop(
         lambda t, x, v, trajectory=trajectory: missile.vector_field(x, v, trajectory(t)), scheduled,
         x0=np.zeros(2), t_final=settings["t_final"],

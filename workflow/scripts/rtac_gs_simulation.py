@@ -8,10 +8,9 @@ it stayed inside the design box of Table 6.2 (|theta| < 84.3 deg).
 import numpy as np
 
 from lmicontrol.pipeline import setup_script
-from lmicontrol.case_studies import rtac
+from lmicontrol.case_studies import rtac, lft_controller_box, scheduled_lft_controller
 from lmicontrol.io import read_statespace, write_npz, write_json
-from lmicontrol.lft import ParameterBox, theta_matrix, scheduled_controller_matrices
-from lmicontrol.simulation import ScheduledController, simulate_closed_loop
+from lmicontrol.simulation import simulate_closed_loop
 from lmicontrol.analysis.responses import settling_time
 
 config = setup_script(snakemake)
@@ -20,8 +19,7 @@ run = design["simulations"][snakemake.wildcards.run]
 integration = design["integration"]
 model = rtac(config)
 controller, meta = read_statespace(snakemake.input.controller)
-box = ParameterBox(tuple(meta["parameter_names"]), tuple(meta["parameter_lower"]), tuple(meta["parameter_upper"]))
-r = int(sum(meta["block_sizes"]))
+box = lft_controller_box(meta)
 
 x0 = np.zeros(4)
 if run["disturbance"] == "sine":
@@ -37,9 +35,7 @@ elif run["disturbance"] == "impulse":
 else:
     raise ValueError(f"designs/rtac_gs/simulations: unknown disturbance {run['disturbance']!r} (sine or impulse)")
 
-scheduled = ScheduledController(
-    lambda p: scheduled_controller_matrices(controller, theta_matrix(box.normalize(p), meta["block_sizes"]), r),
-    scheduling=lambda t, x, y: model.scheduling_parameters(x))
+scheduled = scheduled_lft_controller(controller, meta, lambda t, x, y: model.scheduling_parameters(x))
 result = simulate_closed_loop(
     lambda t, x, v: model.vector_field(x, v), scheduled, x0=x0, t_final=run["t_final"],
     output=lambda t, x: x[:2], controller_input=lambda t, y: y,

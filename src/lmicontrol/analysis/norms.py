@@ -57,6 +57,16 @@ def hinf_norm(sys, tol: float = 1e-10) -> tuple[float, float]:
     return float(gpeak), float(fpeak)
 
 
+def hamiltonian_matrix(A, B, C, D, gamma: float) -> np.ndarray:
+    """Hamiltonian of the bounded-real test at ``gamma > sigma_max(D)``; it has an
+    eigenvalue on the imaginary axis exactly when ``gamma`` is at most the H-infinity norm."""
+    R = gamma ** 2 * np.eye(D.shape[1]) - D.T @ D
+    Rinv = np.linalg.inv(R)
+    Ah = A + B @ Rinv @ D.T @ C
+    return np.block([[Ah, B @ Rinv @ B.T],
+                     [-C.T @ (np.eye(D.shape[0]) + D @ Rinv @ D.T) @ C, -Ah.T]])
+
+
 def hinf_norm_hamiltonian(sys, rtol: float = 1e-6, omega_grid: np.ndarray | None = None,
                           max_iter: int = 200) -> float:
     """H-infinity norm of a stable system by Hamiltonian bisection.
@@ -87,12 +97,7 @@ def hinf_norm_hamiltonian(sys, rtol: float = 1e-6, omega_grid: np.ndarray | None
     upper = max(2.0 * lower, 1e-12)
 
     def has_imaginary_eig(gamma):
-        R = gamma ** 2 * np.eye(D.shape[1]) - D.T @ D
-        Rinv = np.linalg.inv(R)
-        Ah = A + B @ Rinv @ D.T @ C
-        H = np.block([[Ah, B @ Rinv @ B.T],
-                      [-C.T @ (np.eye(D.shape[0]) + D @ Rinv @ D.T) @ C, -Ah.T]])
-        eig = np.linalg.eigvals(H)
+        eig = np.linalg.eigvals(hamiltonian_matrix(A, B, C, D, gamma))
         # relative to each eigenvalue's own size: a global scale would flag the slow
         # modes of a stiff system (poles from -1e-3 to -1e7) as imaginary
         return bool(np.any(np.abs(eig.real) < 1e-9 * np.maximum(1.0, np.abs(eig))))

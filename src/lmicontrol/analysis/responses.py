@@ -28,12 +28,6 @@ def settling_time(t, y, final=None, band: float = 0.02) -> float:
     return float(t[np.nonzero(outside)[0][-1] + 1])
 
 
-def error_feedback_loops(plant: control.StateSpace, controller: control.StateSpace) -> dict:
-    """Closed-loop maps of ``u = K (r - y)``: ``S``, ``T``, ``KS`` (control from reference)."""
-    from ..interconnect import feedback_loops
-    return feedback_loops(plant, controller)
-
-
 def step_response_traces(system: control.StateSpace, amplitude, t: np.ndarray):
     """Response of ``system`` to a constant input ``amplitude`` (vector) applied at t = 0."""
     amplitude = np.atleast_1d(np.asarray(amplitude, float))

@@ -31,7 +31,7 @@ import numpy as np
 import control
 
 from ..errors import VerificationError
-from .norms import hinf_norm, hinf_norm_hamiltonian, spectral_abscissa
+from .norms import hamiltonian_matrix, hinf_norm, hinf_norm_hamiltonian, spectral_abscissa
 
 __all__ = ["closed_loop", "verify_controller", "partition_plant", "frequency_sweep_norm"]
 
@@ -177,18 +177,14 @@ def frequency_sweep_norm(sys, n_grid: int = 600, refine: int = 60, extra_frequen
 
 
 def _hamiltonian_bracket_ok(sys, gamma: float) -> bool:
-    """True when the Hamiltonian test of :func:`hinf_norm_hamiltonian` finds no imaginary
-    eigenvalue at ``gamma`` (same criterion).  Guards its upper-bound doubling loop,
-    which never ends on closed loops with poles within ~1e-9 of the imaginary axis."""
+    """True when the Hamiltonian at ``gamma`` has no eigenvalue within ``1e-9`` of the
+    imaginary axis relative to its *largest* eigenvalue -- stricter than the
+    per-eigenvalue test of :func:`hinf_norm_hamiltonian`.  On stiff closed loops
+    (poles from ~1e-3 to ~1e7) it fails, and the frequency sweep is used instead."""
     A, B, C, D = _abcd(sys)
     if gamma <= np.linalg.norm(D, 2):
         return False
-    R = gamma ** 2 * np.eye(D.shape[1]) - D.T @ D
-    Rinv = np.linalg.inv(R)
-    Ah = A + B @ Rinv @ D.T @ C
-    H = np.block([[Ah, B @ Rinv @ B.T],
-                  [-C.T @ (np.eye(D.shape[0]) + D @ Rinv @ D.T) @ C, -Ah.T]])
-    eig = np.linalg.eigvals(H)
+    eig = np.linalg.eigvals(hamiltonian_matrix(A, B, C, D, gamma))
     scale = max(1.0, np.max(np.abs(eig)))
     return not bool(np.any(np.abs(eig.real) < 1e-9 * scale))
 

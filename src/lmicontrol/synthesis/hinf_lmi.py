@@ -65,6 +65,7 @@ import cvxpy as cp
 
 from ..errors import InfeasibleError, NotStabilizableError, SolverError, VerificationError
 from ..analysis.verify import closed_loop, partition_plant, verify_controller
+from .lmi_tools import explicit_projection_solution
 
 __all__ = ["hinfsyn_lmi", "HinfSynthesisResult", "check_stabilizable_detectable"]
 
@@ -721,45 +722,8 @@ def _solve_theta(A, B1, B2, C1, C2, D11, D12, D21, Xcl, k, gamma_1, margin, solv
 
 
 def _explicit_theta(Psi, Gam, Lam, factors=(2.0, 10.0, 100.0, 1.2, 1e3, 1e4)):
-    """Explicit solution of ``Psi + Gam Theta Lam + (Gam Theta Lam)^T < 0`` (projection lemma).
-
-    Skelton, Iwasaki & Grigoriadis (1998, Thm 2.3.12) with ``R = rho I`` and
-    ``L = 0``: ``Theta = -rho Gam^T Phi Lam^T (Lam Phi Lam^T)^-1`` with
-    ``Phi = (rho Gam Gam^T - Psi)^-1 > 0``.  ``rho`` is tried at several multiples
-    of its smallest admissible value; the candidate with the most negative
-    largest eigenvalue is returned as ``(Theta, max_eig, rho)`` (``Theta`` None if
-    no admissible ``rho`` exists, i.e. ``Gam_perp^T Psi Gam_perp`` is not negative
-    definite).
-    """
-    U, sg, _ = np.linalg.svd(Gam, full_matrices=True)
-    r = int(np.sum(sg > 1e-12 * sg[0]))
-    U1, U2, sg = U[:, :r], U[:, r:], sg[:r]
-    Ph = U.T @ Psi @ U
-    P11, P12, P22 = Ph[:r, :r], Ph[:r, r:], Ph[r:, r:]
-    if U2.shape[1]:
-        ev22 = np.linalg.eigvalsh(P22)
-        if ev22.max() >= 0:
-            return None, np.inf, None
-        W = P11 + P12 @ np.linalg.solve(-P22, P12.T)
-    else:
-        W = P11
-    W = _sym(W / sg[:, None] / sg[None, :])
-    rho_min = max(float(np.linalg.eigvalsh(W).max()), 1e-12 * max(1.0, np.abs(W).max()))
-    best = (None, np.inf, None)
-    for f in factors:
-        rho = f * rho_min
-        try:
-            Phi = np.linalg.inv(rho * Gam @ Gam.T - Psi)
-            Phi = _sym(Phi)
-            LPL = Lam @ Phi @ Lam.T
-            Theta = -rho * Gam.T @ Phi @ Lam.T @ np.linalg.inv(LPL)
-        except np.linalg.LinAlgError:
-            continue
-        GTL = Gam @ Theta @ Lam
-        lmax = float(np.linalg.eigvalsh(_sym(Psi + GTL + GTL.T)).max())
-        if lmax < best[1]:
-            best = (Theta, lmax, rho)
-    return best
+    """:func:`~lmicontrol.synthesis.lmi_tools.explicit_projection_solution` with this kernel's ``rho`` factors."""
+    return explicit_projection_solution(Psi, Gam, Lam, factors)
 
 
 def _ruiz_sym(M, iters=20):

@@ -82,6 +82,7 @@ import cvxpy as cp
 
 from ..errors import ConfigError, InfeasibleError, SolverError, VerificationError
 from ..lft import theta_matrix, upper_lft, lower_lft
+from .lmi_tools import explicit_projection_solution
 
 __all__ = ["LFTSynthesisOptions", "LFTGainScheduledResult", "lft_gain_scheduled_hinf",
            "partition_lft_plant", "verify_gain_scheduled"]
@@ -751,43 +752,6 @@ def _scaling_L(L3, J3, r, completion="balanced"):
 def _sqrtm_pd(M):
     w, V = np.linalg.eigh(_sym_np(M))
     return (V * np.sqrt(w)) @ V.T, (V / np.sqrt(w)) @ V.T
-
-
-def explicit_projection_solution(Psi, Gam, Lam, factors=(1.5, 2.0, 5.0, 10.0, 100.0, 1e3)):
-    """Explicit solution of ``Psi + Gam Theta Lam + (Gam Theta Lam)^T < 0`` (projection lemma).
-
-    Skelton, Iwasaki & Grigoriadis (1998, Thm 2.3.12) with ``R = rho I``:
-    ``Theta = -rho Gam^T Phi Lam^T (Lam Phi Lam^T)^-1``, ``Phi = (rho Gam Gam^T - Psi)^-1``,
-    for ``rho`` above its smallest admissible value.  Hand-written (no library
-    implements it).  Returns ``(Theta, largest eigenvalue, rho)``; Theta is None
-    when ``Gam_perp^T Psi Gam_perp`` is not negative definite.
-    """
-    U, sg, _ = np.linalg.svd(Gam, full_matrices=True)
-    rk = int(np.sum(sg > 1e-12 * sg[0]))
-    U1, U2, sg = U[:, :rk], U[:, rk:], sg[:rk]
-    Ph = U.T @ Psi @ U
-    P11, P12, P22 = Ph[:rk, :rk], Ph[:rk, rk:], Ph[rk:, rk:]
-    if U2.shape[1]:
-        if np.linalg.eigvalsh(_sym_np(P22)).max() >= 0:
-            return None, np.inf, None
-        W = P11 + P12 @ np.linalg.solve(-P22, P12.T)
-    else:
-        W = P11
-    W = _sym_np(W / sg[:, None] / sg[None, :])
-    rho_min = max(float(np.linalg.eigvalsh(W).max()), 1e-12 * max(1.0, np.abs(W).max()))
-    best = (None, np.inf, None)
-    for f in factors:
-        rho = f * rho_min
-        try:
-            Phi = _sym_np(np.linalg.inv(rho * Gam @ Gam.T - Psi))
-            Theta = -rho * Gam.T @ Phi @ Lam.T @ np.linalg.inv(Lam @ Phi @ Lam.T)
-        except np.linalg.LinAlgError:
-            continue
-        G = Gam @ Theta @ Lam
-        lmax = float(np.linalg.eigvalsh(_sym_np(Psi + G + G.T)).max())
-        if lmax < best[1]:
-            best = (Theta, lmax, rho)
-    return best
 
 
 def _ruiz_equilibration(M, iterations=30):
