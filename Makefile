@@ -29,4 +29,5 @@ benchmarks: install
 	$(BIN)/python benchmarks/run_all.py
 
 clean:
-	rm -rf results/* figures/*.pdf figures/*.png .snakemake logs
+	find results -mindepth 1 -maxdepth 1 ! -name README.md -exec rm -rf {} +
+	rm -rf figures/*.pdf figures/*.png .snakemake logs

@@ -189,3 +189,25 @@ def test_manipulator_other_configuration():
     assert r.verified_norm <= r.gamma * (1 + 1e-6)
     assert r.gamma == pytest.approx(1.1035, abs=1e-2)
     assert r.info["verification_failures"] == []
+
+
+def test_clarabel_without_faer_falls_back_to_default_linear_solver(monkeypatch):
+    """A Clarabel build that rejects direct_solve_method='faer' is retried with QDLDL."""
+    import cvxpy as cp
+    import lmicontrol.synthesis.hinf_lmi as hinf_module
+    opts = dict(hinf_module._SOLVER_OPTS["CLARABEL"], direct_solve_method="no-such-linear-solver")
+    monkeypatch.setitem(hinf_module._SOLVER_OPTS, "CLARABEL", opts)
+    calls = []
+    real_solve = cp.Problem.solve
+
+    def recording_solve(self, *args, **kwargs):
+        calls.append(kwargs.get("direct_solve_method"))
+        return real_solve(self, *args, **kwargs)
+
+    monkeypatch.setattr(cp.Problem, "solve", recording_solve)
+    P = regular_plant(0)
+    res = hinfsyn_lmi(P, 1, 1)
+    assert res.gamma_lmi == pytest.approx(hinfsyn_riccati(P, 1, 1).gamma_lmi, rel=2e-3)
+    # every solve was first tried with the rejected setting, then without it
+    assert calls[0::2] == ["no-such-linear-solver"] * (len(calls) // 2)
+    assert calls[1::2] == [None] * (len(calls) // 2)

@@ -186,9 +186,33 @@ def _null(M, tol=1e-10):
 
 
 _SOLVER_OPTS = {
-    "CLARABEL": dict(tol_gap_abs=1e-8, tol_gap_rel=1e-8, tol_feas=1e-8, max_iter=100),
+    # faer (supernodal dense-block LDL) on one thread: the KKT systems of these small
+    # SDPs have dense PSD-cone blocks, on which it is 2.3x faster than the default
+    # QDLDL (same iterates to printed precision; benchmarks/hinf_results.md).  Several
+    # faer threads are slower on this 2-core machine than one.
+    "CLARABEL": dict(tol_gap_abs=1e-8, tol_gap_rel=1e-8, tol_feas=1e-8, max_iter=100,
+                     direct_solve_method="faer", max_threads=1),
     "SCS": dict(eps=1e-7, max_iters=20000),
 }
+
+
+def _run_solver(prob, solver):
+    """``prob.solve`` with this module's options for ``solver``, warnings silenced.
+
+    A Clarabel build without the faer linear solver ("Bad settings") is retried
+    with its default QDLDL solver, so older wheels still work (only slower).
+    """
+    opts = dict(_SOLVER_OPTS.get(solver, {}))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)
+        try:
+            prob.solve(solver=solver, **opts)
+        except Exception as exc:  # clarabel raises a bare Exception for bad settings
+            if "direct_solve_method" not in str(exc):
+                raise
+            opts.pop("direct_solve_method")
+            opts.pop("max_threads", None)
+            prob.solve(solver=solver, **opts)
 
 
 def _solve(prob, solver, fallback, what, gamma_txt):
@@ -198,9 +222,7 @@ def _solve(prob, solver, fallback, what, gamma_txt):
     for s in solvers:
         t0 = time.perf_counter()
         try:
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore", UserWarning)
-                prob.solve(solver=s, **_SOLVER_OPTS.get(s, {}))
+            _run_solver(prob, s)
         except cp.error.SolverError as exc:
             last = f"{s}: {exc}"
             continue
@@ -273,9 +295,7 @@ class _RSLmis:
         status, used = "solver failed", None
         for s in [solver] + ([x for x in ("CLARABEL", "SCS") if x != solver] if fallback else []):
             try:
-                with warnings.catch_warnings():
-                    warnings.simplefilter("ignore", UserWarning)
-                    self.prob.solve(solver=s, **_SOLVER_OPTS.get(s, {}))
+                _run_solver(self.prob, s)
                 status, used = self.prob.status, s
             except cp.error.SolverError:
                 status, used = "solver failed", s
@@ -312,9 +332,7 @@ class _RSLmis:
             self.eta.value = float(eta)
             t0 = time.perf_counter()
             try:
-                with warnings.catch_warnings():
-                    warnings.simplefilter("ignore", UserWarning)
-                    self.prob_c.solve(solver=solver, **_SOLVER_OPTS.get(solver, {}))
+                _run_solver(self.prob_c, solver)
                 status = self.prob_c.status
             except cp.error.SolverError:
                 status = "solver failed"
@@ -850,9 +868,7 @@ def _max_margin_theta(Psi, Gam, Lam, solver, theta_bound=1e6):
     prob = cp.Problem(cp.Maximize(t), [LM << -t * np.eye(LM.shape[0]), t <= 1.0,
                                        cp.norm(Th, "fro") <= theta_bound])
     try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", UserWarning)
-            prob.solve(solver=solver, **_SOLVER_OPTS.get(solver, {}))
+        _run_solver(prob, solver)
     except cp.error.SolverError:
         return None, np.inf, "solver failed"
     if Th.value is None:
