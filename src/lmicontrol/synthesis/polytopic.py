@@ -1,0 +1,948 @@
+"""Polytopic (self-scheduled) gain-scheduled H-infinity synthesis, thesis section 4.2.
+
+Apkarian, Gahinet & Becker (1995), "Self-scheduled H-infinity control of linear
+parameter-varying systems"; the thesis uses the MATLAB LMI Control Toolbox
+``hinfgs``/``hinfgsx`` (section 5.4.3).
+
+Problem (4.2.1): an LPV generalized plant whose system matrix
+
+    S(p) = [[A(p), B1(p), B2], [C1(p), D11(p), D12], [C2, D21, 0]]
+
+ranges in a matrix polytope with vertices ``S(Pi_i)`` when ``p`` ranges in a
+box with corners ``Pi_i`` (``N = 2^k`` corners).  ``B2, C2, D12, D21`` must not
+depend on ``p`` and ``D22 = 0`` (this is why the thesis pre-filters the control
+input, (5.4.18)-(5.4.20)).  The controller has the vertex property
+
+    K(p) = sum_i alpha_i(p) K_i,   K_i = [[A_K, B_K], [C_K, D_K]](Pi_i)
+
+with the polytopic coordinates ``alpha(p)`` of ``p`` (here: the multilinear
+interpolation weights of the box, :func:`polytopic_coordinates`).
+
+Algorithm of :func:`polytopic_hinf` -- the multi-vertex generalization of
+:func:`lmicontrol.synthesis.hinf_lmi.hinfsyn_lmi` (thesis 3.5.3):
+
+1. **Checks**: equal sizes, parameter-independent ``B2, C2, D12, D21``,
+   ``D22 = 0``; ``(A_i, B2)`` stabilizable and ``(C2, A_i)`` detectable at every
+   vertex (necessary for the vertex LMIs).
+2. **Scaling**, common to all vertices (so that the vertex controllers share
+   their coordinates): diagonal state similarity from SLICOT TB01ID balancing of
+   the mean vertex, unit-norm control and measurement channels.
+3. **gamma, certified bisection** on the LMIs of section 4.2 -- (3.5.1) and
+   (3.5.2) at every vertex with a *common* pair ``(R, S)``, plus (3.5.3) and
+   ``trace(R) + trace(S) <= rs_bound`` -- as feasibility problems at fixed
+   gamma; every accepted point is certified by the eigenvalues of all ``2N + 1``
+   LMIs in numpy.  Optional ``(R, S)``-balancing second stage as in
+   ``hinfsyn_lmi``.
+4. **Centering** at ``gamma_1 = gamma_lmi (1 + b gamma_rtol)`` (``min trace(R) +
+   trace(S)`` with the coupling tightened), as in ``hinfsyn_lmi``.
+5. **Vertex controllers**: ``M N^T = I - R S`` once, hence one closed-loop
+   Lyapunov matrix ``X_cl`` for all vertices; ``Theta_i`` from the bounded-real
+   LMI (3.5.4) of vertex ``i`` at this common ``X_cl`` (congruence form, explicit
+   projection-lemma solution or SDP; reduced order in the ``X_cl`` form).
+   Because ``B2, C2, D12, D21`` are constant, the closed-loop matrices are affine
+   in ``(S_i, Theta_i)`` jointly, so the vertex inequalities with the common
+   ``X_cl`` hold on the whole polytope: quadratic H-infinity performance gamma
+   for *arbitrarily fast* parameter variations inside the box (section 4.2).
+6. **Verification** (numpy / SLICOT, independent of the LMIs): at every vertex
+   and at ``n_verify`` seeded random frozen points of the box, the frozen closed
+   loop ``F_l(P(p), K(p))`` is internally stable and its H-infinity norm is
+   ``<= gamma_1 (1 + verify_rtol)``
+   (:func:`~lmicontrol.analysis.verify.verify_controller`).  ``P(p)`` is the
+   polytope member, or ``frozen_plant(p)`` when given (e.g. the exact descriptor
+   plant, see :func:`descriptor_to_polytopic`).  Failure at every back-off level
+   raises :class:`~lmicontrol.errors.VerificationError`.
+
+Descriptor plants ``E(p) x_dot = A(p) x + ...`` with affine ``E(p)``: see
+:func:`descriptor_to_polytopic` (vertex cover, *not* exact, verified densely)
+and :func:`descriptor_closed_loop_vertices` with
+:func:`lmicontrol.analysis.quadratic_stability.quadratic_stability` (exact
+descriptor-form stability certificate of the scheduled closed loop).
+
+Convention: python-control ``hinfsyn`` -- inputs ``[w, u]``, outputs ``[z, y]``,
+the last ``ncon`` inputs are ``u``, the last ``nmeas`` outputs are ``y``, and
+``u = K y`` (positive feedback).
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+import control
+import cvxpy as cp
+
+from ..errors import ConfigError, InfeasibleError, NotStabilizableError, SolverError, VerificationError
+from ..analysis.verify import closed_loop, partition_plant, verify_controller
+from ..lft import AffineParameterDependentSystem, ParameterBox
+from .hinf_lmi import (_RSLmis, _Scaled, _balance_states, _null, _solve_theta, _solve_theta_congruence,
+                       _sym, check_stabilizable_detectable)
+
+__all__ = [
+    "PolytopicPlant", "PolytopicHinfResult", "DescriptorCoverReport",
+    "parameter_box", "box_corners", "polytopic_coordinates", "polytopic_plant_from_affine",
+    "polytopic_hinf", "descriptor_to_polytopic", "descriptor_closed_loop_vertices",
+    "manipulator_polytopic_problem",
+]
+
+
+# --------------------------------------------------------------------------- small helpers
+def _abcd(sys):
+    sys = control.ss(sys)
+    n, m, p = sys.nstates, sys.ninputs, sys.noutputs
+    return (np.asarray(sys.A, float).reshape(n, n), np.asarray(sys.B, float).reshape(n, m),
+            np.asarray(sys.C, float).reshape(p, n), np.asarray(sys.D, float).reshape(p, m))
+
+
+def _ss_combination(systems, weights):
+    """State-space system with matrices ``sum_i w_i (A_i, B_i, C_i, D_i)`` (same realization sizes)."""
+    mats = [_abcd(s) for s in systems]
+    A, B, C, D = (sum(w * m[k] for w, m in zip(weights, mats)) for k in range(4))
+    if A.shape[0] == 0:
+        return control.ss([], [], [], D)
+    return control.ss(A, B, C, D)
+
+
+def parameter_box(box, names=None) -> ParameterBox:
+    """A :class:`~lmicontrol.lft.ParameterBox` from a box, symmetric bounds or ``(lower, upper)`` pairs.
+
+    Parameters
+    ----------
+    box : ParameterBox, sequence of float or sequence of (float, float)
+        A box; bounds ``b_j`` meaning ``|p_j| <= b_j`` (Table 5.2 style); or
+        ranges ``(lower_j, upper_j)``.
+    names : sequence of str, optional
+        Parameter names (default ``p1, p2, ...``).
+
+    Raises
+    ------
+    ConfigError
+        On non-positive bounds or inverted ranges.
+    """
+    if isinstance(box, ParameterBox):
+        return box
+    arr = np.asarray(box, float)
+    if arr.ndim == 1:
+        if np.any(~(arr > 0)):
+            raise ConfigError(f"parameter bounds must be positive (|p_j| <= b_j), got {arr.tolist()}")
+        lower, upper = -arr, arr
+    elif arr.ndim == 2 and arr.shape[1] == 2:
+        lower, upper = arr[:, 0], arr[:, 1]
+    else:
+        raise ConfigError("parameter box: give a ParameterBox, bounds [b_1, ...] or ranges [(lo, hi), ...]")
+    k = lower.size
+    names = tuple(names) if names is not None else tuple(f"p{j + 1}" for j in range(k))
+    return ParameterBox(names, tuple(lower), tuple(upper))
+
+
+def box_corners(box) -> np.ndarray:
+    """The ``2^k`` corners ``Pi_i`` of the box (rows, physical units).
+
+    Ordering: that of :meth:`ParameterBox.normalized_corners` (the first
+    parameter varies slowest); vertex ``i`` of a polytopic plant built here is
+    the plant at corner ``i``.
+    """
+    box = parameter_box(box)
+    return box.denormalize(box.normalized_corners())
+
+
+def polytopic_coordinates(p, box, tol: float = 1e-9) -> np.ndarray:
+    """Convex weights ``alpha`` of ``p`` over the corners of the box (multilinear interpolation).
+
+    ``alpha_i = prod_j (1 + c_ij theta_j) / 2`` with ``theta = normalize(p)`` in
+    ``[-1, 1]^k`` and ``c_i`` the normalized corner ``i`` (ordering of
+    :func:`box_corners`).  Then ``alpha_i >= 0``, ``sum alpha_i = 1`` and
+    ``sum alpha_i Pi_i = p``; for a plant affine (or multi-affine) in ``p`` also
+    ``S(p) = sum alpha_i S(Pi_i)`` exactly.  Among the (non-unique) convex
+    decompositions of section 4.2 this one is continuous and multi-affine in
+    ``p``.
+
+    Parameters
+    ----------
+    p : array_like, shape (k,)
+    box : ParameterBox or bounds (see :func:`parameter_box`)
+    tol : float
+        Relative tolerance on ``|theta_j| <= 1``; points within it are clipped
+        onto the box.
+
+    Raises
+    ------
+    ConfigError
+        If ``p`` has the wrong length, is not finite, or lies outside the box.
+    """
+    box = parameter_box(box)
+    p = np.atleast_1d(np.asarray(p, float)).ravel()
+    k = box.n_parameters
+    if p.shape != (k,):
+        raise ConfigError(f"polytopic_coordinates: p must have {k} entries, got {p.size}")
+    if not np.all(np.isfinite(p)):
+        raise ConfigError(f"polytopic_coordinates: p = {p.tolist()} is not finite")
+    theta = box.normalize(p)
+    out = np.abs(theta) > 1 + tol
+    if np.any(out):
+        bad = [f"{box.names[j]} = {p[j]:.6g} not in [{box.lower[j]:.6g}, {box.upper[j]:.6g}]"
+               for j in np.flatnonzero(out)]
+        raise ConfigError("polytopic_coordinates: parameter outside the box: " + "; ".join(bad)
+                          + ". The polytopic model and the scheduled controller are only defined on the box.")
+    theta = np.clip(theta, -1.0, 1.0)
+    corners = box.normalized_corners()
+    return np.prod(0.5 * (1.0 + corners * theta[None, :]), axis=1)
+
+
+# --------------------------------------------------------------------------- polytopic plant
+@dataclass
+class PolytopicPlant:
+    """Polytopic LPV generalized plant: vertex plants ``P_i`` (section 4.2).
+
+    Attributes
+    ----------
+    vertices : list of control.StateSpace
+        Vertex generalized plants (inputs ``[w, u]``, outputs ``[z, y]``), all of
+        the same sizes, with common ``B2, C2, D12, D21`` and ``D22 = 0``.
+    nmeas, ncon : int
+    box : ParameterBox or None
+        If given, ``vertices[i]`` is the plant at ``box_corners(box)[i]`` and
+        :meth:`at` evaluates the polytope member at a parameter point.
+    common_rtol : float
+        Relative tolerance of the check that ``B2, C2, D12, D21`` are common.
+
+    Raises
+    ------
+    ConfigError
+        On empty vertex lists, size mismatches, parameter-dependent ``B2, C2,
+        D12, D21``, ``D22 != 0``, or a vertex count different from ``2^k``.
+    """
+
+    vertices: list
+    nmeas: int
+    ncon: int
+    box: ParameterBox | None = None
+    common_rtol: float = 1e-9
+
+    def __post_init__(self):
+        self.vertices = [control.ss(P) for P in self.vertices]
+        if not self.vertices:
+            raise ConfigError("PolytopicPlant: need at least one vertex plant")
+        try:
+            parts = [partition_plant(P, self.nmeas, self.ncon) for P in self.vertices]
+        except ValueError as exc:
+            raise ConfigError(f"PolytopicPlant: {exc}") from exc
+        sizes = [(q["n"], q["m1"], q["p1"]) for q in parts]
+        if len(set(sizes)) != 1:
+            raise ConfigError(f"PolytopicPlant: vertex plants differ in size (n, m1, p1): {sorted(set(sizes))}")
+        ref = parts[0]
+        for key in ("B2", "C2", "D12", "D21"):
+            scale = max(1.0, float(np.abs(ref[key]).max()) if ref[key].size else 1.0)
+            for i, q in enumerate(parts[1:], start=1):
+                if ref[key].size and np.abs(q[key] - ref[key]).max() > self.common_rtol * scale:
+                    raise ConfigError(
+                        f"PolytopicPlant: {key} differs between vertex 0 and vertex {i} "
+                        f"(max difference {np.abs(q[key] - ref[key]).max():.3g}); the polytopic synthesis "
+                        "of section 4.2 needs parameter-independent B2, C2, D12, D21. Pre-filter the control "
+                        "input (thesis (5.4.18)-(5.4.20)) or filter the measurement.")
+        for i, q in enumerate(parts):
+            if q["D22"].size and np.abs(q["D22"]).max() > 0:
+                raise ConfigError(f"PolytopicPlant: D22 != 0 at vertex {i}; section 4.2 requires D22 = 0 "
+                                  "(make y strictly proper, e.g. by pre-filtering u).")
+        if self.box is not None:
+            self.box = parameter_box(self.box)
+            if len(self.vertices) != 2 ** self.box.n_parameters:
+                raise ConfigError(f"PolytopicPlant: {len(self.vertices)} vertices for a box of "
+                                  f"{self.box.n_parameters} parameters (need {2 ** self.box.n_parameters})")
+        self._parts = parts
+
+    @property
+    def n_vertices(self) -> int:
+        return len(self.vertices)
+
+    @property
+    def parts(self) -> list:
+        """:func:`~lmicontrol.analysis.verify.partition_plant` of every vertex."""
+        return self._parts
+
+    def at_weights(self, alpha) -> control.StateSpace:
+        """Polytope member ``sum_i alpha_i P_i`` (``alpha`` convex weights)."""
+        alpha = _check_weights(alpha, self.n_vertices)
+        return _ss_combination(self.vertices, alpha)
+
+    def at(self, p) -> control.StateSpace:
+        """Polytope member at the parameter point ``p`` (needs :attr:`box`)."""
+        if self.box is None:
+            raise ConfigError("PolytopicPlant.at: no parameter box; use at_weights(alpha)")
+        return self.at_weights(polytopic_coordinates(p, self.box))
+
+
+def _check_weights(alpha, n, tol=1e-9):
+    alpha = np.asarray(alpha, float).ravel()
+    if alpha.shape != (n,) or not np.all(np.isfinite(alpha)):
+        raise ConfigError(f"polytopic weights must be {n} finite numbers, got shape {alpha.shape}")
+    if np.any(alpha < -tol) or abs(alpha.sum() - 1.0) > tol * n:
+        raise ConfigError(f"polytopic weights must be >= 0 and sum to 1 (min {alpha.min():.3g}, "
+                          f"sum {alpha.sum():.12g})")
+    return np.clip(alpha, 0.0, None) / np.clip(alpha, 0.0, None).sum()
+
+
+def polytopic_plant_from_affine(system: AffineParameterDependentSystem, nmeas: int, ncon: int,
+                                common_rtol: float = 1e-9) -> PolytopicPlant:
+    """Vertex plants ``S(Pi_i)`` of an affine plant ``S(p) = S0 + sum_j p_j S_j`` over its box (section 4.2).
+
+    Parameters
+    ----------
+    system : AffineParameterDependentSystem
+        ``system_matrix = S0 = [[A0, B0], [C0, D0]]`` (generalized plant, inputs
+        ``[w, u]``, outputs ``[z, y]``), ``system_terms = [S_1, ..., S_k]``,
+        ``box`` (e.g. ``parameter_box([b_1, ..., b_k])`` for ``|p_j| <= b_j``).
+        ``E`` must be the identity and parameter independent; use
+        :func:`descriptor_to_polytopic` otherwise.
+    nmeas, ncon : int
+
+    Returns
+    -------
+    PolytopicPlant
+        ``2^k`` vertices in the ordering of :func:`box_corners`; exact:
+        ``S(p) = sum_i alpha_i(p) S(Pi_i)`` for every ``p`` in the box.
+
+    Raises
+    ------
+    ConfigError
+        Non-identity or parameter-dependent ``E``, or a parameter entering
+        ``B2, C2, D12, D21, D22``.
+    """
+    n = system.n_states
+    if not np.allclose(system.descriptor, np.eye(n), rtol=0, atol=0) or any(
+            np.any(Ej != 0) for Ej in system.descriptor_terms):
+        raise ConfigError("polytopic_plant_from_affine: E(p) is not the identity; use descriptor_to_polytopic")
+    vertices = []
+    for corner in box_corners(system.box):
+        _, A, B, C, D = system.matrices(corner)
+        vertices.append(control.ss(A, B, C, D))
+    return PolytopicPlant(vertices, nmeas, ncon, box=system.box, common_rtol=common_rtol)
+
+
+# --------------------------------------------------------------------------- the vertex LMIs
+class _VertexData:
+    """Per-vertex data in the layout :meth:`_RSLmis.lmi_r` / :meth:`_RSLmis.lmi_s` expect."""
+
+    def __init__(self, sc, NR, NS):
+        self.A, self.B1, self.C1, self.D11, self.NR, self.NS = sc.A, sc.B1, sc.C1, sc.D11, NR, NS
+        self.n, self.m1, self.p1 = sc.A.shape[0], sc.B1.shape[1], sc.C1.shape[0]
+
+
+class _PolytopicRSLmis(_RSLmis):
+    """LMIs of section 4.2: (3.5.1), (3.5.2) at every vertex with common (R, S), and (3.5.3).
+
+    Reuses the certified feasibility solve, the bisection and the centering of
+    :class:`~lmicontrol.synthesis.hinf_lmi._RSLmis`; only the constraint set
+    (all vertices) and the numpy certificate (worst vertex) differ.
+    """
+
+    def __init__(self, scs, rs_bound, margin):
+        ref = scs[0]
+        # N_R, N_S are common: B2, D12, C2, D21 do not depend on the vertex  (4.2.3)
+        NR = _null(np.hstack([ref.B2.T, ref.D12.T]))
+        NS = _null(np.hstack([ref.C2, ref.D21]))
+        self.vertex_data = [_VertexData(sc, NR, NS) for sc in scs]
+        n = ref.A.shape[0]
+        self.n, self.m1, self.p1 = n, ref.B1.shape[1], ref.C1.shape[0]
+        self.NR, self.NS = NR, NS
+        self.margin = margin
+        self.R = cp.Variable((n, n), symmetric=True, name="R")
+        self.S = cp.Variable((n, n), symmetric=True, name="S")
+        self.g = cp.Parameter(nonneg=True, name="gamma", value=1.0)
+        In = np.eye(n)
+        cons = self._vertex_constraints(margin) + [
+            cp.bmat([[self.R, In], [In, self.S]]) >> margin * np.eye(2 * n)]      # (3.5.3)
+        if rs_bound is not None and np.isfinite(rs_bound):
+            cons.append(cp.trace(self.R) + cp.trace(self.S) <= rs_bound)
+        self.prob = cp.Problem(cp.Minimize(0), cons)
+        # centering problem in the layout _RSLmis.center expects (built here for all vertices)
+        self.eta = cp.Parameter(nonneg=True, name="eta", value=1.0)
+        self.cmargin = cp.Parameter(nonneg=True, name="center_margin", value=margin)
+        cons_c = self._vertex_constraints(self.cmargin) + [
+            cp.bmat([[self.R, self.eta * In], [self.eta * In, self.S]]) >> margin * np.eye(2 * n)]
+        self.prob_c = cp.Problem(cp.Minimize(cp.trace(self.R) + cp.trace(self.S)), cons_c)
+
+    def _vertex_constraints(self, margin):
+        cons = []
+        for vd in self.vertex_data:
+            LR = _RSLmis.lmi_r(vd, self.R, self.g, cp)          # (3.5.1) at vertex i
+            LS = _RSLmis.lmi_s(vd, self.S, self.g, cp)          # (3.5.2) at vertex i
+            cons += [_sym(LR) << -margin * np.eye(LR.shape[0]), _sym(LS) << -margin * np.eye(LS.shape[0])]
+        return cons
+
+    def vertex_check(self, R, S, g):
+        """Largest eigenvalue of (3.5.1) and (3.5.2) at every vertex (two arrays)."""
+        R, S = _sym(R), _sym(S)
+        eR = np.array([np.linalg.eigvalsh(_sym(_RSLmis.lmi_r(vd, R, g, np))).max() for vd in self.vertex_data])
+        eS = np.array([np.linalg.eigvalsh(_sym(_RSLmis.lmi_s(vd, S, g, np))).max() for vd in self.vertex_data])
+        return eR, eS
+
+    def check(self, R, S, g):
+        """Worst vertex of (3.5.1), (3.5.2), and minus the smallest eigenvalue of (3.5.3)."""
+        eR, eS = self.vertex_check(R, S, g)
+        n = self.n
+        eC = float(-np.linalg.eigvalsh(np.block([[_sym(R), np.eye(n)], [np.eye(n), _sym(S)]])).min())
+        return float(eR.max()), float(eS.max()), eC
+
+
+# --------------------------------------------------------------------------- result
+@dataclass
+class PolytopicHinfResult:
+    """Result of :func:`polytopic_hinf`.
+
+    Attributes
+    ----------
+    vertex_controllers : list of control.StateSpace
+        ``K_i`` (``nmeas`` inputs, ``ncon`` outputs, common state coordinates),
+        ``u = K y``.
+    gamma : float
+        Level at which the controllers were built and verified (quadratic
+        H-infinity performance certified by the common ``X_cl`` at all vertices).
+    gamma_lmi : float
+        Smallest certified-feasible level of the bisection (or the fixed gamma).
+    order : int
+        Controller order.
+    plant : PolytopicPlant
+    verification : list of dict
+        One record per checked frozen point: ``kind`` ("vertex" or "random"),
+        ``index``, ``p`` (or None), ``alpha``, ``stable``, ``verified_norm``,
+        ``spectral_abscissa``, ``ok``.
+    info : dict
+        Solver steps, scalings, ``R``/``S`` (scaled coordinates),
+        ``gamma_lower``, ``controller_lmi_max_eig`` (worst vertex of (3.5.4)),
+        ``max_verified_norm``, ``time_total`` ...
+    """
+
+    vertex_controllers: list
+    gamma: float
+    gamma_lmi: float
+    order: int
+    plant: PolytopicPlant
+    verification: list = field(default_factory=list)
+    info: dict = field(default_factory=dict)
+
+    def controller_at_weights(self, alpha) -> control.StateSpace:
+        """Scheduled controller ``sum_i alpha_i K_i`` (vertex property of section 4.2)."""
+        alpha = _check_weights(alpha, len(self.vertex_controllers))
+        return _ss_combination(self.vertex_controllers, alpha)
+
+    def controller_at(self, p) -> control.StateSpace:
+        """Frozen scheduled controller ``K(p) = sum_i alpha_i(p) K_i`` at the parameter point ``p``.
+
+        Raises
+        ------
+        ConfigError
+            If the plant has no box or ``p`` lies outside it.
+        """
+        if self.plant.box is None:
+            raise ConfigError("controller_at: the plant has no parameter box; use controller_at_weights")
+        return self.controller_at_weights(polytopic_coordinates(p, self.plant.box))
+
+    @property
+    def max_verified_norm(self) -> float:
+        return float(max(r["verified_norm"] for r in self.verification))
+
+
+# --------------------------------------------------------------------------- synthesis
+def polytopic_hinf(vertices, nmeas: int | None = None, ncon: int | None = None, gamma: float | None = None, *,
+                   box=None, frozen_plant=None, n_verify: int = 20, seed: int = 0,
+                   gamma_rtol: float = 1e-3, solver: str = "CLARABEL", solver_fallback: bool = True,
+                   state_scaling="balance", rs_balancing: bool = True, rs_balancing_rtol: float = 1e-2,
+                   io_scaling: bool = True, rs_bound: float = 1e7, lmi_margin: float = 1e-8,
+                   center_etas=(1.5,), gamma_backoff=(1, 3, 10, 30, 100), order_tol: float = 1e-6,
+                   verify_rtol: float = 1e-6, verify_crosscheck: bool = True) -> PolytopicHinfResult:
+    """Gain-scheduled (self-scheduled) H-infinity synthesis on a polytopic plant (section 4.2, ``hinfgs``).
+
+    Parameters
+    ----------
+    vertices : PolytopicPlant or list of control.StateSpace
+        The vertex generalized plants (common ``B2, C2, D12, D21``, ``D22 = 0``).
+    nmeas, ncon : int
+        Number of measurements and controls (taken from a ``PolytopicPlant``).
+    gamma : float, optional
+        Fixed level; ``None`` minimizes gamma by certified bisection.
+    box : ParameterBox or bounds, optional
+        Parameter box whose corners are the vertices (ordering of
+        :func:`box_corners`); needed for :meth:`PolytopicHinfResult.controller_at`
+        and for random frozen-point verification in parameter space (without a
+        box, random convex weights are drawn instead).
+    frozen_plant : callable, optional
+        ``p -> control.StateSpace``: the true frozen plant used for the
+        random-point verification instead of the polytope member (e.g.
+        :meth:`DescriptorCoverReport.frozen_plant` for a descriptor model).
+    n_verify : int
+        Number of seeded random frozen points checked in addition to the vertices.
+    seed : int
+        Seed of ``np.random.default_rng`` for these points.
+    gamma_rtol, solver, solver_fallback, state_scaling, rs_balancing, rs_balancing_rtol, io_scaling,
+    rs_bound, lmi_margin, center_etas, gamma_backoff, order_tol, verify_rtol, verify_crosscheck
+        As in :func:`lmicontrol.synthesis.hinf_lmi.hinfsyn_lmi` (state scaling
+        is computed on the mean vertex and shared by all vertices).
+
+    Returns
+    -------
+    PolytopicHinfResult
+
+    Raises
+    ------
+    ConfigError
+        Bad plant data (see :class:`PolytopicPlant`).
+    NotStabilizableError
+        A vertex is not stabilizable/detectable.
+    InfeasibleError
+        The vertex LMIs have no common solution at the requested gamma (or for
+        any gamma within ``rs_bound``).
+    SolverError
+        The SDP solver failed.
+    VerificationError
+        No controller passed the frozen-point verification.
+    """
+    t_start = time.perf_counter()
+    if isinstance(vertices, PolytopicPlant):
+        plant = vertices
+        if (nmeas is not None and nmeas != plant.nmeas) or (ncon is not None and ncon != plant.ncon):
+            raise ConfigError("polytopic_hinf: nmeas/ncon differ from those of the PolytopicPlant")
+        if box is not None:
+            plant = PolytopicPlant(plant.vertices, plant.nmeas, plant.ncon, box=box)
+    else:
+        if nmeas is None or ncon is None:
+            raise ConfigError("polytopic_hinf: give nmeas and ncon with a list of vertex plants")
+        plant = PolytopicPlant(list(vertices), nmeas, ncon, box=box)
+    nmeas, ncon = plant.nmeas, plant.ncon
+    if gamma is not None and not gamma > 0:
+        raise ConfigError(f"polytopic_hinf: gamma must be positive, got {gamma}")
+    if frozen_plant is not None and plant.box is None:
+        raise ConfigError("polytopic_hinf: frozen_plant needs the parameter box")
+    parts = plant.parts
+    N, n = plant.n_vertices, parts[0]["n"]
+    for i, q in enumerate(parts):
+        try:
+            check_stabilizable_detectable(q["A"], q["B2"], q["C2"])
+        except NotStabilizableError as exc:
+            raise NotStabilizableError(f"polytopic_hinf: vertex {i}: {exc}") from exc
+    info: dict = {"solver_steps": [], "rs_bound": rs_bound, "lmi_margin": lmi_margin, "n_vertices": N}
+
+    # ---------------------------------------------------------------- common scaling
+    mean = {k: sum(q[k] for q in parts) / N for k in ("A", "B1", "B2", "C1", "C2")}
+    if isinstance(state_scaling, str) and state_scaling == "balance" and n:
+        t = _balance_states(mean["A"], np.hstack([mean["B1"], mean["B2"]]), np.vstack([mean["C1"], mean["C2"]]))
+    elif state_scaling is None or (isinstance(state_scaling, str) and state_scaling == "none") or not n:
+        t = np.ones(n)
+    elif not isinstance(state_scaling, str):
+        t = np.asarray(state_scaling, float).ravel()
+        if t.shape != (n,) or np.any(t <= 0) or not np.all(np.isfinite(t)):
+            raise ConfigError("polytopic_hinf: state_scaling vector must be positive, finite, of length n")
+    else:
+        raise ConfigError(f"polytopic_hinf: unknown state_scaling {state_scaling!r}")
+
+    def build(tvec):
+        scs_ = [_Scaled(q, tvec, io_scaling) for q in parts]
+        return scs_, _PolytopicRSLmis(scs_, rs_bound, lmi_margin)
+
+    scs, lmis = build(t)
+
+    # ---------------------------------------------------------------- (R, S): certified bisection
+    try:
+        if gamma is not None:
+            ok, Rv, Sv, rec = lmis.feasible(gamma, solver, solver_fallback)
+            info["solver_steps"].append(rec)
+            if not ok:
+                if rec["status"] in (cp.INFEASIBLE, cp.INFEASIBLE_INACCURATE, "solver failed"):
+                    raise InfeasibleError(
+                        f"polytopic_hinf: the vertex LMIs (3.5.1)-(3.5.3) of section 4.2 have no common "
+                        f"(R, S) at gamma = {gamma:.6g} over the {N} vertices (status {rec['status']}, "
+                        f"trace(R) + trace(S) <= {rs_bound:g}): no self-scheduled controller reaches this "
+                        "level. Try a larger gamma, gamma=None, a smaller parameter box or a larger rs_bound.")
+                raise SolverError(
+                    f"polytopic_hinf: at gamma = {gamma:.6g} the solver returned a point (status "
+                    f"{rec['status']}) that violates the vertex LMIs. Try the other solver or a larger gamma.")
+            gamma_lmi, levels = float(gamma), [float(gamma)]
+        else:
+            hi0, down, start = None, 4.0, None
+            if rs_balancing and n:
+                gA, RA, SA, _ = lmis.bisect(rs_balancing_rtol, solver, solver_fallback, info)
+                tb = (np.diag(RA) / np.diag(SA)) ** 0.25
+                info["gamma_stage1"] = gA
+                t = t * tb
+                scs, lmis = build(t)
+                hi0, down = gA, 1.05
+                start = (RA / tb[:, None] / tb[None, :], SA * tb[:, None] * tb[None, :])
+            gamma_lmi, Rv, Sv, lo = lmis.bisect(gamma_rtol, solver, solver_fallback, info,
+                                                gamma_hi=hi0, down=down, start=start)
+            info["gamma_lower"] = lo
+            levels = [gamma_lmi * (1 + b * gamma_rtol) for b in gamma_backoff]
+    except InfeasibleError as exc:
+        if str(exc).startswith("polytopic_hinf"):
+            raise
+        raise InfeasibleError(f"polytopic_hinf ({N} vertices, common R, S): {exc}") from exc
+    except SolverError as exc:
+        if str(exc).startswith("polytopic_hinf"):
+            raise
+        raise SolverError(f"polytopic_hinf ({N} vertices, common R, S): {exc}") from exc
+    info["state_scaling"], info["u_scaling"], info["y_scaling"] = scs[0].t, scs[0].su, scs[0].sy
+    info["gamma_step1"] = gamma_lmi
+    R0, S0 = _sym(Rv), _sym(Sv)
+    chk = lmis.check(R0, S0, gamma_lmi)
+    cmargin = 0.5 * min(-chk[0], -chk[1])
+    info["center_margin"] = cmargin
+
+    # ---------------------------------------------------------------- controllers + verification
+    rng = np.random.default_rng(seed)
+    if plant.box is not None:
+        points = [plant.box.denormalize(th) for th in plant.box.sample_normalized(n_verify, rng)]
+        point_weights = [polytopic_coordinates(p, plant.box) for p in points]
+    else:
+        points = [None] * n_verify
+        point_weights = list(rng.dirichlet(np.ones(N), size=n_verify)) if n_verify else []
+    failures = []
+    for gamma_1 in levels:
+        eta, Rc, Sc_ = lmis.center(gamma_1, center_etas, solver, solver_fallback, info, margin=cmargin)
+        Rv, Sv = (R0, S0) if eta is None else (_sym(Rc), _sym(Sc_))
+        try:
+            Ks, k = _vertex_controllers(scs, parts, Rv, Sv, gamma_1, lmi_margin, order_tol, solver,
+                                        solver_fallback, info)
+        except SolverError as exc:
+            failures.append(f"gamma = {gamma_1:.6g}: {exc}")
+            continue
+        records, bad = _verify_points(plant, Ks, gamma_1, points, point_weights, frozen_plant,
+                                      verify_rtol, verify_crosscheck)
+        if not bad:
+            break
+        failures.append(f"gamma = {gamma_1:.6g}: " + "; ".join(bad[:3]) + (" ..." if len(bad) > 3 else ""))
+    else:
+        raise VerificationError(
+            "polytopic_hinf: no set of vertex controllers passed the frozen-point verification; attempts: "
+            + " | ".join(failures) + ". Try a larger gamma_rtol or a smaller rs_bound; with a descriptor "
+            "vertex cover (descriptor_to_polytopic) interior frozen plants are not in the polytope and may "
+            "exceed gamma -- shrink the box or use an exact affine model.")
+    info["coupling_eta_used"] = eta
+    info["verification_failures"] = failures
+    info["R"], info["S"] = Rv, Sv
+    info["trace_RS"] = float(np.trace(Rv) + np.trace(Sv))
+    info["max_verified_norm"] = float(max(r["verified_norm"] for r in records))
+    info["time_total"] = time.perf_counter() - t_start
+    return PolytopicHinfResult(vertex_controllers=Ks, gamma=float(gamma_1), gamma_lmi=float(gamma_lmi),
+                               order=k, plant=plant, verification=records, info=info)
+
+
+def _vertex_controllers(scs, parts, Rv, Sv, gamma_1, margin, order_tol, solver, fallback, info):
+    """Theta_i at every vertex from (3.5.4) with the common X_cl of (R, S); original u, y units."""
+    n = parts[0]["n"]
+    In = np.eye(n)
+    U, sig, Vt = np.linalg.svd(In - Rv @ Sv)
+    drop = max(order_tol, 100 * np.finfo(float).eps * np.linalg.norm(Rv, 2) * np.linalg.norm(Sv, 2))
+    k = int(np.sum(sig > drop)) if n else 0
+    info["I_minus_RS_singular_values"] = sig
+    thetas, lmax = [], []
+    if k == n:
+        # one (R, S)-balancing of the coordinates for all vertices (exact change of coordinates)
+        tb = (np.diag(Rv) / np.diag(Sv)) ** 0.25
+        Rb, Sb = Rv / tb[:, None] / tb[None, :], Sv * tb[:, None] * tb[None, :]
+        Ub, sigb, Vbt = np.linalg.svd(In - Rb @ Sb)
+        Mb, Nb = Ub * np.sqrt(sigb)[None, :], Vbt.T * np.sqrt(sigb)[None, :]    # M N^T = I - R S, common
+        for sc in scs:
+            sub = {"solver_steps": []}
+            Th = _solve_theta_congruence(sc.A * tb[None, :] / tb[:, None], sc.B1 / tb[:, None],
+                                         sc.B2 / tb[:, None], sc.C1 * tb[None, :], sc.C2 * tb[None, :],
+                                         sc.D11, sc.D12, sc.D21, Rb, Sb, Mb, Nb, gamma_1, margin, solver,
+                                         fallback, sub)
+            info["solver_steps"].extend(sub["solver_steps"])
+            thetas.append(Th)
+            lmax.append(sub.get("controller_lmi_max_eig", np.nan))
+    else:
+        M = U[:, :k] * np.sqrt(sig[:k])[None, :]
+        Nm = Vt[:k].T * np.sqrt(sig[:k])[None, :]
+        lhs = np.block([[In, Rv], [np.zeros((k, n)), M.T]])
+        rhs = np.block([[Sv, In], [Nm.T, np.zeros((k, n))]])
+        Xcl = _sym(np.linalg.lstsq(lhs.T, rhs.T, rcond=None)[0].T)     # common closed-loop Lyapunov matrix
+        if np.linalg.eigvalsh(Xcl).min() <= 0:
+            raise SolverError(f"polytopic_hinf: reduced-order X_cl is not positive definite at gamma = "
+                              f"{gamma_1:.6g}; try a larger gamma_rtol or a smaller rs_bound")
+        for sc in scs:
+            sub = {"solver_steps": []}
+            Th, _, _ = _solve_theta(sc.A, sc.B1, sc.B2, sc.C1, sc.C2, sc.D11, sc.D12, sc.D21, Xcl, k,
+                                    gamma_1, margin, solver, fallback, sub)
+            info["solver_steps"].extend(sub["solver_steps"])
+            thetas.append(Th)
+            lmax.append(sub.get("controller_lmi_explicit", {}).get("max_eig", np.nan))
+    info["controller_lmi_max_eig"] = float(np.nanmax(lmax)) if lmax else float("nan")
+    info["controller_order"] = k
+    Ks = []
+    for i, (sc, Th) in enumerate(zip(scs, thetas)):
+        if not np.all(np.isfinite(Th)):
+            raise SolverError(f"polytopic_hinf: vertex {i} controller has non-finite entries at gamma = "
+                              f"{gamma_1:.6g}; try a larger gamma_rtol")
+        AK, BK, CK, DK = Th[:k, :k], Th[:k, k:], Th[k:, :k], Th[k:, k:]
+        BK, CK = BK / sc.sy[None, :], CK * sc.su[:, None]           # back to the original u, y
+        DK = (DK * sc.su[:, None]) / sc.sy[None, :]
+        Ks.append(control.ss(AK, BK, CK, DK) if k else control.ss([], [], [], DK))
+    return Ks, k
+
+
+def _verify_points(plant, Ks, gamma_1, points, point_weights, frozen_plant, rtol, crosscheck):
+    """verify_controller at every vertex and at the given frozen points; (records, failure messages)."""
+    N = plant.n_vertices
+    cases = [("vertex", i, None, np.eye(N)[i]) for i in range(N)]
+    cases += [("random", j, p, a) for j, (p, a) in enumerate(zip(points, point_weights))]
+    records, bad = [], []
+    corners = box_corners(plant.box) if plant.box is not None else None
+    for kind, idx, p, alpha in cases:
+        K = _ss_combination(Ks, alpha)
+        if kind == "vertex":
+            pt = None if corners is None else corners[idx]
+            P = plant.vertices[idx] if (frozen_plant is None or pt is None) else frozen_plant(pt)
+        else:
+            pt = p
+            P = frozen_plant(p) if frozen_plant is not None else plant.at_weights(alpha)
+        ver = verify_controller(P, K, plant.nmeas, plant.ncon, gamma_1, rtol=rtol, crosscheck=crosscheck,
+                                raise_on_failure=False)
+        rec = dict(kind=kind, index=idx, p=None if pt is None else np.asarray(pt).tolist(),
+                   alpha=np.asarray(alpha).tolist(), stable=bool(ver["stable"]), verified_norm=float(ver["verified_norm"]),
+                   spectral_abscissa=float(ver["spectral_abscissa"]), ok=bool(ver["ok"]))
+        records.append(rec)
+        if not ver["ok"]:
+            where = f"p = {np.round(pt, 4).tolist()}" if pt is not None else f"alpha = {np.round(alpha, 3).tolist()}"
+            bad.append(f"{kind} point {idx} ({where}): {ver['message']}")
+    return records, bad
+
+
+# --------------------------------------------------------------------------- descriptor plants
+@dataclass
+class DescriptorCoverReport:
+    """What :func:`descriptor_to_polytopic` checked.
+
+    Attributes
+    ----------
+    system : AffineParameterDependentSystem
+        The descriptor model ``E(p) x_dot = A(p) x + B(p) [w; u]``, ``[z; y] = C(p) x + D(p) [w; u]``.
+    nmeas, ncon : int
+    E_invertible_proof : bool
+        True when ``sum_j h_j ||E_c^-1 E_j||_2 < 1`` (``E_c = E`` at the box
+        centre, ``h_j`` half-widths): then ``E(p)`` is invertible on the whole box
+        (small-gain bound).  Otherwise invertibility was only observed at the
+        vertices and the sampled points.
+    E_min_singular_value : float
+        Smallest ``sigma_min(E(p))`` over vertices and samples.
+    small_gain_bound : float
+        ``sum_j h_j ||E_c^-1 E_j||_2``.
+    cover_error : float
+        ``max ||S_expl(p) - sum_i alpha_i(p) S_expl(Pi_i)||_2 / max ||S_expl(p)||_2``
+        over the samples (explicit system matrices ``[[E^-1 A, E^-1 B], [C, D]]``):
+        how far the vertex cover is from the true plant inside the box (0 for
+        parameter-independent ``E``).
+    """
+
+    system: AffineParameterDependentSystem
+    nmeas: int
+    ncon: int
+    E_invertible_proof: bool
+    E_min_singular_value: float
+    small_gain_bound: float
+    cover_error: float
+
+    def frozen_plant(self, p) -> control.StateSpace:
+        """Exact frozen explicit plant ``(E(p)^-1 A(p), E(p)^-1 B(p), C(p), D(p))`` at ``p``."""
+        return self.system.state_space(p)
+
+
+def descriptor_to_polytopic(system: AffineParameterDependentSystem, nmeas: int, ncon: int, *,
+                            n_check: int = 200, seed: int = 0, common_rtol: float = 1e-9):
+    """Vertex cover of an affine *descriptor* LPV plant: ``P_i = (E_i^-1 A_i, E_i^-1 B_i, C_i, D_i)``.
+
+    For ``E(p) x_dot = A(p) x + B(p) v`` with ``E(p)``, ``A(p)``, ``B(p)``
+    affine on the box and ``E(p)`` invertible, the explicit matrices
+    ``E(p)^-1 A(p)``, ``E(p)^-1 B(p)`` are *rational* in ``p``, not affine.  This
+    function takes the explicit systems at the box corners as the vertices
+    (presumably what ``hinfgs`` does with a descriptor ``psys``: the LMI
+    toolbox's ``ltiss`` returns ``E^-1 A, E^-1 B``).
+
+    What is guaranteed
+    ------------------
+    * At the corners the vertex plants are exact.
+    * At an interior point the true frozen plant is in general **not** the
+      polytope member ``sum alpha_i P_i`` (``cover_error`` measures the
+      difference on ``n_check`` seeded samples); the quadratic H-infinity bound
+      of :func:`polytopic_hinf` is therefore *proved* only for the polytope,
+      not for the descriptor plant.  Pass ``report.frozen_plant`` as
+      ``frozen_plant`` to :func:`polytopic_hinf` so that every accepted
+      controller is checked on the true frozen plants at the vertices and at
+      seeded random points (frozen-parameter stability and norm, not a proof
+      for time-varying ``p``).
+    * A proof of closed-loop stability for arbitrarily fast parameter
+      variations of the true descriptor system is available separately:
+      :func:`descriptor_closed_loop_vertices` +
+      :func:`lmicontrol.analysis.quadratic_stability.quadratic_stability`
+      (exact descriptor form (5.4.21); ``A_cl`` and ``E_cl`` have the same
+      polytopic coordinates, no inversion of ``E``).
+    * ``E(p)`` invertible on the box is proved by the small-gain bound when
+      ``small_gain_bound < 1``; otherwise only observed on the samples.
+
+    Parameters
+    ----------
+    system : AffineParameterDependentSystem
+        Generalized plant in descriptor form (inputs ``[w, u]``, outputs
+        ``[z, y]``); ``E(p) = descriptor + sum p_j descriptor_terms[j]``.
+        ``E(p)^-1 B2`` must not depend on ``p`` (e.g. ``u`` enters through a
+        pre-filter whose rows of ``E`` are the identity, (5.4.20)).
+    nmeas, ncon : int
+    n_check : int
+        Seeded random points for the invertibility and cover-error checks.
+    seed : int
+    common_rtol : float
+        Passed to :class:`PolytopicPlant`.
+
+    Returns
+    -------
+    (PolytopicPlant, DescriptorCoverReport)
+
+    Raises
+    ------
+    ConfigError
+        ``E(p)`` singular (or nearly, ``sigma_min < 1e-12 ||E||``) at a checked
+        point, or the explicit ``B2, C2, D12, D21`` depend on ``p``.
+    """
+    box = system.box
+    n = system.n_states
+    centre = box.centre
+    Ec = system.matrices(centre)[0]
+    try:
+        Ec_inv = np.linalg.inv(Ec)
+    except np.linalg.LinAlgError:
+        raise ConfigError("descriptor_to_polytopic: E is singular at the centre of the box") from None
+    sg = float(sum(h * np.linalg.norm(Ec_inv @ Ej, 2) for h, Ej in zip(box.half_width, system.descriptor_terms)))
+    rng = np.random.default_rng(seed)
+    corners = box_corners(box)
+    samples = np.vstack([corners, box.denormalize(box.sample_normalized(n_check, rng))])
+    smin = np.inf
+    for p in samples:
+        E = system.matrices(p)[0]
+        s = np.linalg.svd(E, compute_uv=False)
+        if s[-1] < 1e-12 * max(s[0], 1.0):
+            raise ConfigError(f"descriptor_to_polytopic: E(p) is singular at p = {np.round(p, 6).tolist()} "
+                              f"(sigma_min {s[-1]:.3g}); the descriptor model has no explicit form there. "
+                              "Shrink the parameter box.")
+        smin = min(smin, float(s[-1]))
+
+    def explicit_matrix(p):
+        E, A, B, C, D = system.matrices(p)
+        return np.block([[np.linalg.solve(E, A), np.linalg.solve(E, B)], [C, D]])
+
+    vertex_mats = [explicit_matrix(c) for c in corners]
+    vertices = [control.ss(M[:n, :n], M[:n, n:], M[n:, :n], M[n:, n:]) for M in vertex_mats]
+    try:
+        plant = PolytopicPlant(vertices, nmeas, ncon, box=box, common_rtol=common_rtol)
+    except ConfigError as exc:
+        raise ConfigError(f"descriptor_to_polytopic: {exc} (explicit form E(p)^-1 B2 must be constant)") from exc
+    err, scale = 0.0, 0.0
+    for p in samples[len(corners):]:
+        alpha = polytopic_coordinates(p, box)
+        Mt = explicit_matrix(p)
+        err = max(err, float(np.linalg.norm(Mt - sum(a * M for a, M in zip(alpha, vertex_mats)), 2)))
+        scale = max(scale, float(np.linalg.norm(Mt, 2)))
+    report = DescriptorCoverReport(system=system, nmeas=nmeas, ncon=ncon, E_invertible_proof=sg < 1.0,
+                                   E_min_singular_value=smin, small_gain_bound=sg,
+                                   cover_error=err / scale if scale > 0 else 0.0)
+    return plant, report
+
+
+def descriptor_closed_loop_vertices(system: AffineParameterDependentSystem, result: PolytopicHinfResult,
+                                    nmeas: int, ncon: int, common_rtol: float = 1e-9):
+    """Vertex pairs ``(E_cl,i, A_cl,i)`` of the scheduled closed loop in descriptor form (for (5.4.21)).
+
+    With ``B2`` (descriptor form), ``C2``, ``D22 = 0`` parameter independent, the
+    closed loop of ``E(p) x_dot = A(p) x + B1 w + B2 u``, ``y = C2 x + D21 w`` and
+    ``K(p) = sum alpha_i(p) K_i`` is
+
+        diag(E(p), I) [x; x_K]' = [[A(p) + B2 D_K(p) C2, B2 C_K(p)], [B_K(p) C2, A_K(p)]] [x; x_K]
+
+    and, because ``E(p)``, ``A(p)`` are affine and ``alpha(p)`` reproduces affine
+    functions, ``(E_cl(p), A_cl(p)) = sum_i alpha_i(p) (E_cl,i, A_cl,i)`` exactly,
+    with the *same* weights for ``E_cl`` and ``A_cl``.  No ``E^-1`` is formed.
+
+    Returns
+    -------
+    (list of ndarray, list of ndarray)
+        ``E_vertices``, ``A_vertices`` in the ordering of :func:`box_corners`.
+
+    Raises
+    ------
+    ConfigError
+        If ``B2`` (descriptor form), ``C2`` or ``D22`` depend on ``p``, or
+        ``D22 != 0``.
+    """
+    n = system.n_states
+    m = system.n_inputs
+    p_out = system.n_outputs
+    m2, p2 = ncon, nmeas
+    Es, As = [], []
+    ref = None
+    for i, corner in enumerate(box_corners(system.box)):
+        E, A, B, C, D = system.matrices(corner)
+        B2, C2, D22 = B[:, m - m2:], C[p_out - p2:], D[p_out - p2:, m - m2:]
+        if ref is None:
+            ref = (B2, C2)
+        elif (np.abs(B2 - ref[0]).max(initial=0) > common_rtol * max(1, np.abs(ref[0]).max(initial=0))
+              or np.abs(C2 - ref[1]).max(initial=0) > common_rtol * max(1, np.abs(ref[1]).max(initial=0))):
+            raise ConfigError("descriptor_closed_loop_vertices: B2 (descriptor form) or C2 depends on p; the "
+                              "closed loop is then not polytopic in the same coordinates")
+        if np.abs(D22).max(initial=0) > 0:
+            raise ConfigError("descriptor_closed_loop_vertices: D22 != 0")
+        AK, BK, CK, DK = _abcd(result.vertex_controllers[i])
+        k = AK.shape[0]
+        Acl = np.block([[A + B2 @ DK @ C2, B2 @ CK], [BK @ C2, AK]])
+        Ecl = np.block([[E, np.zeros((n, k))], [np.zeros((k, n)), np.eye(k)]])
+        Es.append(Ecl)
+        As.append(Acl)
+    return Es, As
+
+
+# --------------------------------------------------------------------------- manipulator example (5.4.3)
+def manipulator_polytopic_problem(manipulator=None, time_constant: float = 0.001, bounds=(1.2, 6.0, 6.0),
+                                  W1=None, W2=None) -> tuple[AffineParameterDependentSystem, int, int]:
+    """Descriptor generalized plant of the manipulator gain-scheduled design, section 5.4.3.
+
+    Quasi-LPV model (5.4.17) ``E(p) x_dot = A(p) x + B u`` with
+    ``p = [m1(x2), m2(x2) x3, m2(x2) x4]``, control pre-filter ``1/(1 + sT)``
+    (5.4.18)-(5.4.20), ``T = 0.001``, and the mixed-sensitivity interconnection
+    (Figures 5.22-5.23, assumed to be that of section 5.4.1 without ``W3``):
+    ``w = r``, ``e = r - q``, ``z = [W1 e; W2 u]``, ``y = e``, with
+    ``W1^-1 = 1.25 (s + 0.007)^2 / (s + 0.7826)^2`` and
+    ``W2^-1 = 1e-4 (s + 1e7)/(s + 10)`` on both channels, box of Table 5.2
+    (``|p1| <= 1.2``, ``|p2| <= 6``, ``|p3| <= 6``, 8 vertices).
+
+    The weights act on ``[x_G, u]`` only, and the mixed-sensitivity plant is
+    affine in the plant matrices, so the generalized plant is affine in ``p``
+    in descriptor form with ``E_gen(p) = diag(E(p), I)``.
+
+    Returns
+    -------
+    (AffineParameterDependentSystem, nmeas, ncon)
+    """
+    from ..models.manipulator import TwoLinkManipulator
+    from ..weights import Weight
+    from ..interconnect import mixed_sensitivity_plant
+    manip = manipulator or TwoLinkManipulator()
+    W1 = W1 or Weight(tuple(np.polymul([1, 0.7826], [1, 0.7826])),
+                      tuple(1.25 * np.polymul([1, 0.007], [1, 0.007])), "W1")
+    W2 = W2 or Weight((1.0, 10.0), (1e-4, 1e-4 * 1e7), "W2")
+    pf = TwoLinkManipulator.prefiltered_quasi_lpv(manip.quasi_lpv_matrices(), time_constant)   # (5.4.20)
+    ng = pf["A0"].shape[0]
+    Cg = pf["C"]
+
+    def gen(Ag):
+        P, sizes = mixed_sensitivity_plant(control.ss(Ag, pf["B"], Cg, np.zeros((Cg.shape[0], 2))), W1, W2)
+        A, B, C, D = _abcd(P)
+        return np.block([[A, B], [C, D]]), sizes
+
+    S0, sizes = gen(pf["A0"])
+    n = S0.shape[0] - sizes["n_z"] - sizes["n_y"]
+    # the generalized plant is affine in A_G: S_j = S(A0 + A_j) - S(A0) exactly
+    terms = [np.zeros_like(S0), gen(pf["A0"] + pf["Ap2"])[0] - S0, gen(pf["A0"] + pf["Ap3"])[0] - S0]
+    E0 = np.eye(n)
+    E0[:ng, :ng] = pf["E0"]
+    E1 = np.zeros((n, n))
+    E1[:ng, :ng] = pf["Ep1"]
+    box = parameter_box(bounds)
+    system = AffineParameterDependentSystem(system_matrix=S0, system_terms=terms, n_states=n, box=box,
+                                            descriptor=E0, descriptor_terms=[E1, np.zeros((n, n)),
+                                                                             np.zeros((n, n))])
+    return system, sizes["n_y"], sizes["n_u"]
