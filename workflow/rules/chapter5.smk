@@ -142,3 +142,105 @@ rule plot_fig5_11:
         "../envs/lmicontrol.yaml"
     script:
         "../scripts/manip_nonlinear_figure.py"
+
+
+# ---------------------------------------------------------------------------
+# Block diagrams and sketches (figures of kind "diagram"), drawn by lmicontrol.diagrams
+# ---------------------------------------------------------------------------
+
+rule diagram_fig5_1:
+    output:
+        pdf="figures/fig5_1.pdf",
+        png="figures/fig5_1.png",
+    params:
+        config=config_sections("manipulator/parameters", "plots"),
+    log:
+        "logs/fig5_1.log",
+    conda:
+        "../envs/lmicontrol.yaml"
+    script:
+        "../scripts/diagram_fig5_1.py"
+
+
+rule diagram_fig5_2:
+    output:
+        pdf="figures/fig5_2.pdf",
+        png="figures/fig5_2.png",
+    params:
+        config=config_sections("designs/manip_hinf/q2_deg", "plots"),
+    log:
+        "logs/fig5_2.log",
+    conda:
+        "../envs/lmicontrol.yaml"
+    script:
+        "../scripts/diagram_fig5_2.py"
+
+
+rule diagram_fig5_3:
+    output:
+        pdf="figures/fig5_3.pdf",
+        png="figures/fig5_3.png",
+    params:
+        config=config_sections("plots"),
+    log:
+        "logs/fig5_3.log",
+    conda:
+        "../envs/lmicontrol.yaml"
+    script:
+        "../scripts/diagram_fig5_3.py"
+
+
+rule diagram_fig5_12:
+    output:
+        pdf="figures/fig5_12.pdf",
+        png="figures/fig5_12.png",
+    params:
+        config=config_sections("designs/manip_mu/q2_deg", "plots"),
+    log:
+        "logs/fig5_12.log",
+    conda:
+        "../envs/lmicontrol.yaml"
+    script:
+        "../scripts/diagram_fig5_12.py"
+
+
+rule diagram_fig5_21:
+    output:
+        pdf="figures/fig5_21.pdf",
+        png="figures/fig5_21.png",
+    params:
+        config=config_sections("manipulator/lpv/prefilter_time_constant", "plots"),
+    log:
+        "logs/fig5_21.log",
+    conda:
+        "../envs/lmicontrol.yaml"
+    script:
+        "../scripts/diagram_fig5_21.py"
+
+
+rule diagram_fig5_22:
+    output:
+        pdf="figures/fig5_22.pdf",
+        png="figures/fig5_22.png",
+    params:
+        config=config_sections("manipulator/lpv/prefilter_time_constant", "plots"),
+    log:
+        "logs/fig5_22.log",
+    conda:
+        "../envs/lmicontrol.yaml"
+    script:
+        "../scripts/diagram_fig5_22.py"
+
+
+rule diagram_fig5_23:
+    output:
+        pdf="figures/fig5_23.pdf",
+        png="figures/fig5_23.png",
+    params:
+        config=config_sections("manipulator/lpv/parameter_bounds", "manipulator/lpv/prefilter_time_constant", "plots"),
+    log:
+        "logs/fig5_23.log",
+    conda:
+        "../envs/lmicontrol.yaml"
+    script:
+        "../scripts/diagram_fig5_23.py"

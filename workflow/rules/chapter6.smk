@@ -302,3 +302,77 @@ rule plot_rtac_gs_parameter:
         "../envs/lmicontrol.yaml"
     script:
         "../scripts/rtac_gs_parameter_figure.py"
+
+
+# ---------------------------------------------------------------------------
+# Block diagrams and sketches (figures of kind "diagram"), drawn by lmicontrol.diagrams
+# ---------------------------------------------------------------------------
+
+rule diagram_fig6_1:
+    output:
+        pdf="figures/fig6_1.pdf",
+        png="figures/fig6_1.png",
+    params:
+        config=config_sections("plots"),
+    log:
+        "logs/fig6_1.log",
+    conda:
+        "../envs/lmicontrol.yaml"
+    script:
+        "../scripts/diagram_fig6_1.py"
+
+
+rule diagram_fig6_3:
+    output:
+        pdf="figures/fig6_3.pdf",
+        png="figures/fig6_3.png",
+    params:
+        config=config_sections("designs/rtac_hinf/theta_deg", "plots"),
+    log:
+        "logs/fig6_3.log",
+    conda:
+        "../envs/lmicontrol.yaml"
+    script:
+        "../scripts/diagram_fig6_3.py"
+
+
+rule diagram_fig6_4:
+    output:
+        pdf="figures/fig6_4.pdf",
+        png="figures/fig6_4.png",
+    params:
+        config=config_sections("plots"),
+    log:
+        "logs/fig6_4.log",
+    conda:
+        "../envs/lmicontrol.yaml"
+    script:
+        "../scripts/diagram_fig6_4.py"
+
+
+rule diagram_fig6_8:
+    output:
+        pdf="figures/fig6_8.pdf",
+        png="figures/fig6_8.png",
+    params:
+        config=config_sections("designs/rtac_gs/noise", "plots"),
+    log:
+        "logs/fig6_8.log",
+    conda:
+        "../envs/lmicontrol.yaml"
+    script:
+        "../scripts/diagram_fig6_8.py"
+
+
+rule diagram_fig6_9:
+    output:
+        pdf="figures/fig6_9.pdf",
+        png="figures/fig6_9.png",
+    params:
+        config=config_sections("rtac/gs_parameter_bounds", "designs/rtac_gs/noise", "plots"),
+    log:
+        "logs/fig6_9.log",
+    conda:
+        "../envs/lmicontrol.yaml"
+    script:
+        "../scripts/diagram_fig6_9.py"

@@ -81,3 +81,21 @@ rule plot_fig7_3:
         "../envs/lmicontrol.yaml"
     script:
         "../scripts/fig7_3.py"
+
+
+# ---------------------------------------------------------------------------
+# Block diagrams and sketches (figures of kind "diagram"), drawn by lmicontrol.diagrams
+# ---------------------------------------------------------------------------
+
+rule diagram_fig7_1:
+    output:
+        pdf="figures/fig7_1.pdf",
+        png="figures/fig7_1.png",
+    params:
+        config=config_sections("missile/parameter_bounds", "plots"),
+    log:
+        "logs/fig7_1.log",
+    conda:
+        "../envs/lmicontrol.yaml"
+    script:
+        "../scripts/diagram_fig7_1.py"
