@@ -798,7 +798,8 @@ def descriptor_to_polytopic(system: AffineParameterDependentSystem, nmeas: int, 
     ------
     ConfigError
         ``E(p)`` singular (or nearly, ``sigma_min < 1e-12 ||E||``) at a checked
-        point, or the explicit ``B2, C2, D12, D21`` depend on ``p``.
+        point, ``det E(p)`` changing sign between checked points (hence a
+        singular point in the box), or the explicit ``B2, C2, D12, D21`` depend on ``p``.
     """
     box = system.box
     n = system.n_states
@@ -813,8 +814,15 @@ def descriptor_to_polytopic(system: AffineParameterDependentSystem, nmeas: int, 
     corners = box_corners(box)
     samples = np.vstack([corners, box.denormalize(box.sample_normalized(n_check, rng))])
     smin = np.inf
+    det_signs = set()
     for p in samples:
         E = system.matrices(p)[0]
+        det_signs.add(float(np.sign(np.linalg.det(E))))
+        if len(det_signs) > 1:
+            # the box is connected and det E(p) is continuous: a sign change means a zero in between
+            raise ConfigError(f"descriptor_to_polytopic: det E(p) changes sign inside the box (at p = "
+                              f"{np.round(p, 6).tolist()} versus earlier points), so E(p) is singular somewhere "
+                              "in the box and the descriptor model has no explicit form there. Shrink the box.")
         s = np.linalg.svd(E, compute_uv=False)
         if s[-1] < 1e-12 * max(s[0], 1.0):
             raise ConfigError(f"descriptor_to_polytopic: E(p) is singular at p = {np.round(p, 6).tolist()} "

@@ -1,0 +1,213 @@
+"""Tests of the polytopic gain-scheduled H-infinity kernel (thesis section 4.2) and of quadstab (5.4.21).
+
+Independent references:
+* 1 vertex: the LTI LMI kernel ``hinfsyn_lmi`` (same LMIs, N = 1) and the
+  Riccati optimum of ``control.hinfsyn`` (SLICOT SB10AD);
+* several vertices: the polytopic level can never beat the worst vertex's LTI
+  optimum (necessary condition), and every frozen closed loop at fresh random
+  points (a seed not used by the kernel) must have norm <= gamma;
+* polytopic coordinates: exact reproduction of p and of affine functions;
+* quadratic stability: analytic cases (Q = I certificates, a pair of Hurwitz
+  matrices whose average is unstable).
+"""
+import numpy as np
+import pytest
+import control
+
+from lmicontrol.errors import ConfigError, InfeasibleError
+from lmicontrol.lft import AffineParameterDependentSystem
+from lmicontrol.analysis.norms import hinf_norm
+from lmicontrol.analysis.verify import closed_loop
+from lmicontrol.analysis.quadratic_stability import quadratic_stability, lyapunov_derivative
+from lmicontrol.synthesis.hinf_lmi import hinfsyn_lmi
+from lmicontrol.synthesis.polytopic import (
+    PolytopicPlant, box_corners, descriptor_closed_loop_vertices, descriptor_to_polytopic, parameter_box,
+    polytopic_coordinates, polytopic_hinf, polytopic_plant_from_affine)
+
+
+# ----------------------------------------------------------------------------- plants
+def regular_plant_matrix(seed):
+    """Stable random generalized plant, D12 = [1; 0], D21 = [0, 1] (4 states, 2 w, 1 u, 2 z, 1 y)."""
+    rng = np.random.default_rng(seed)
+    n, m1, m2, p1, p2 = 4, 2, 1, 2, 1
+    A = rng.standard_normal((n, n))
+    A = A - (np.max(np.linalg.eigvals(A).real) + 0.5) * np.eye(n)
+    B = rng.standard_normal((n, m1 + m2))
+    C = rng.standard_normal((p1 + p2, n))
+    D = np.zeros((p1 + p2, m1 + m2))
+    D[:p1, m1:] = [[1.0], [0.0]]
+    D[p1:, :m1] = [[0.0, 1.0]]
+    return np.block([[A, B], [C, D]]), n
+
+
+def affine_plant(seed=1, bounds=(0.5, 0.3)):
+    """Two-parameter affine plant: p1 enters A, p2 enters A and B1 (B2, C2, D12, D21 constant)."""
+    S0, n = regular_plant_matrix(seed)
+    rng = np.random.default_rng(100 + seed)
+    S1 = np.zeros_like(S0)
+    S1[:n, :n] = rng.standard_normal((n, n))
+    S2 = np.zeros_like(S0)
+    S2[:n, :n] = rng.standard_normal((n, n))
+    S2[:n, n:n + 2] = 0.3 * rng.standard_normal((n, 2))
+    return AffineParameterDependentSystem(S0, [S1, S2], n, parameter_box(bounds))
+
+
+@pytest.fixture(scope="module")
+def affine_result():
+    system = affine_plant()
+    plant = polytopic_plant_from_affine(system, 1, 1)
+    return system, plant, polytopic_hinf(plant, n_verify=20, seed=0)
+
+
+# ----------------------------------------------------------------------------- polytopic coordinates
+def test_polytopic_coordinates_convex_and_exact():
+    box = parameter_box([(-1.0, 3.0), (0.5, 2.0), (-6.0, 6.0)])
+    corners = box_corners(box)
+    assert corners.shape == (8, 3)
+    rng = np.random.default_rng(7)
+    M0, Ms = rng.standard_normal((3, 3)), rng.standard_normal((3, 3, 3))
+    affine = lambda p: M0 + np.tensordot(p, Ms, axes=1)       # noqa: E731
+    for theta in rng.uniform(-1, 1, size=(50, 3)):
+        p = box.denormalize(theta)
+        a = polytopic_coordinates(p, box)
+        assert np.all(a >= 0) and a.sum() == pytest.approx(1.0, abs=1e-13)
+        np.testing.assert_allclose(a @ corners, p, atol=1e-12)
+        # affine functions are reproduced exactly: S(p) = sum a_i S(Pi_i)   (section 4.2)
+        np.testing.assert_allclose(sum(ai * affine(c) for ai, c in zip(a, corners)), affine(p), atol=1e-12)
+    for i, c in enumerate(corners):
+        np.testing.assert_allclose(polytopic_coordinates(c, box), np.eye(8)[i], atol=1e-15)
+
+
+def test_polytopic_coordinates_reject_outside_box():
+    box = parameter_box([1.2, 6.0])
+    with pytest.raises(ConfigError, match="outside the box"):
+        polytopic_coordinates([1.3, 0.0], box)
+    with pytest.raises(ConfigError, match="2 entries"):
+        polytopic_coordinates([0.0], box)
+    with pytest.raises(ConfigError):
+        parameter_box([1.0, -2.0])
+
+
+def test_plant_checks():
+    system = affine_plant()
+    plant = polytopic_plant_from_affine(system, 1, 1)
+    assert plant.n_vertices == 4
+    # the vertex ordering is that of box_corners
+    for c, P in zip(box_corners(system.box), plant.vertices):
+        np.testing.assert_allclose(P.A, system.state_space(c).A)
+    bad = [control.ss(P.A, P.B * 1.0, P.C, P.D) for P in plant.vertices]
+    B = np.array(bad[1].B)
+    B[:, -1] += 0.1                                               # B2 now depends on the vertex
+    bad[1] = control.ss(bad[1].A, B, bad[1].C, bad[1].D)
+    with pytest.raises(ConfigError, match="B2 differs"):
+        PolytopicPlant(bad, 1, 1)
+    D = np.array(plant.vertices[0].D)
+    D[-1, -1] = 1.0
+    with pytest.raises(ConfigError, match="D22"):
+        PolytopicPlant([control.ss(plant.vertices[0].A, plant.vertices[0].B, plant.vertices[0].C, D)], 1, 1)
+
+
+# ----------------------------------------------------------------------------- synthesis
+def test_single_vertex_matches_lti_kernel_and_riccati():
+    S0, n = regular_plant_matrix(1)
+    P = control.ss(S0[:n, :n], S0[:n, n:], S0[n:, :n], S0[n:, n:])
+    res = polytopic_hinf([P], 1, 1, n_verify=0)
+    ref = hinfsyn_lmi(P, 1, 1)
+    assert res.gamma_lmi == pytest.approx(ref.gamma_lmi, rel=2e-3)
+    gamma_riccati = control.hinfsyn(P, 1, 1)[2]
+    assert gamma_riccati * (1 - 2e-3) <= res.gamma_lmi <= gamma_riccati * (1 + 5e-3)
+    # the returned controller achieves the level (independent norm computation)
+    g, _ = hinf_norm(closed_loop(P, res.vertex_controllers[0], 1, 1))
+    assert g <= res.gamma * (1 + 1e-6)
+
+
+def test_two_parameter_polytope_bound_at_fresh_points(affine_result):
+    system, plant, res = affine_result
+    assert len(res.vertex_controllers) == 4 and res.order == 4
+    assert all(r["ok"] for r in res.verification) and len(res.verification) == 4 + 20
+    # fresh frozen points (another seed), closed loop formed from the true affine plant
+    rng = np.random.default_rng(12345)
+    for theta in rng.uniform(-1, 1, size=(15, 2)):
+        p = system.box.denormalize(theta)
+        cl = closed_loop(system.state_space(p), res.controller_at(p), 1, 1)
+        assert np.max(np.linalg.eigvals(cl.A).real) < 0
+        assert hinf_norm(cl)[0] <= res.gamma * (1 + 1e-6)
+    # necessary condition: no common controller beats the worst vertex's LTI optimum
+    worst_vertex = max(hinfsyn_lmi(P, 1, 1, rs_balancing=False, gamma_rtol=1e-2).gamma_lmi
+                       for P in plant.vertices)
+    assert res.gamma_lmi >= worst_vertex * (1 - 1e-2)
+    with pytest.raises(ConfigError, match="outside the box"):
+        res.controller_at([0.6, 0.0])
+
+
+def test_fixed_gamma_below_vertex_optimum_is_infeasible(affine_result):
+    _, plant, res = affine_result
+    with pytest.raises(InfeasibleError, match="no common"):
+        polytopic_hinf(plant, gamma=0.5 * res.gamma_lmi, n_verify=0)
+
+
+def test_scheduled_closed_loop_is_quadratically_stable(affine_result):
+    """The common X_cl proves quadratic stability, so quadstab must find a Q (E = I: exact vertex test)."""
+    system, plant, res = affine_result
+    Es, As = descriptor_closed_loop_vertices(system, res, 1, 1)
+    qs = quadratic_stability(Es, As)
+    assert qs.relaxation == "vertex" and qs.covers_polytope
+    assert qs.certificate["bound_ok"] and qs.certificate["sampled_max_eig"] < 0
+
+
+# ----------------------------------------------------------------------------- descriptor plants
+def test_descriptor_cover_exact_at_corners_and_for_constant_E():
+    system = affine_plant()
+    n = system.n_states
+    # constant, non-identity E: the cover is exact
+    E0 = np.diag([1.0, 2.0, 0.5, 1.5])
+    const = AffineParameterDependentSystem(system.system_matrix, system.system_terms, n, system.box,
+                                           descriptor=E0)
+    plant_c, rep_c = descriptor_to_polytopic(const, 1, 1)
+    assert rep_c.cover_error < 1e-13 and rep_c.E_invertible_proof
+    # parameter-dependent E on rows that u does not enter: exact at the corners only
+    S0 = system.system_matrix.copy()
+    S0[:n, -1] = [0.0, 0.0, 0.0, 1.0]
+    E1 = np.zeros((n, n))
+    E1[0, 0], E1[1, 2] = 1.0, 0.5
+    dep = AffineParameterDependentSystem(S0, system.system_terms, n, system.box, descriptor=np.eye(n),
+                                         descriptor_terms=[E1, np.zeros((n, n))])
+    plant_d, rep_d = descriptor_to_polytopic(dep, 1, 1)
+    for c, P in zip(box_corners(dep.box), plant_d.vertices):
+        np.testing.assert_allclose(P.A, rep_d.frozen_plant(c).A, atol=1e-12)
+    assert rep_d.cover_error > 1e-4          # E(p)^-1 A(p) is not affine: the cover is not exact inside
+    assert rep_d.E_invertible_proof          # 0.5 * ||E1|| < 1
+    singular = AffineParameterDependentSystem(S0, system.system_terms, n, parameter_box([1.5, 0.3]),
+                                              descriptor=np.eye(n), descriptor_terms=[-E1, np.zeros((n, n))])
+    with pytest.raises(ConfigError, match="singular"):
+        descriptor_to_polytopic(singular, 1, 1, n_check=2000)
+
+
+# ----------------------------------------------------------------------------- quadratic stability
+def test_quadratic_stability_known_stable_polytope():
+    rng = np.random.default_rng(3)
+    As = []
+    for _ in range(4):
+        K = rng.standard_normal((3, 3))
+        As.append(-np.eye(3) + 3 * (K - K.T))       # -I + skew: Q = I is a certificate
+    qs = quadratic_stability(None, As)
+    assert qs.covers_polytope and qs.certificate["bound_ok"]
+    for A in As:
+        assert np.linalg.eigvalsh(lyapunov_derivative(A, np.eye(3), qs.Q)).max() < 0
+    assert np.linalg.eigvalsh(qs.Q).min() > 0
+    # parameter-dependent E (pairwise relaxation): E_i diagonal > 0, A_i = -I -> Q = I works
+    Es = [np.diag(rng.uniform(0.5, 2.0, 3)) for _ in range(4)]
+    qd = quadratic_stability(Es, [-np.eye(3)] * 4)
+    assert qd.relaxation == "pairwise" and qd.covers_polytope and qd.certificate["sampled_max_eig"] < 0
+    qv = quadratic_stability(Es, [-np.eye(3)] * 4, relaxation="vertex")
+    assert not qv.covers_polytope
+
+
+def test_quadratic_stability_infeasible_cases():
+    A_unstable = np.array([[0.1, 1.0], [0.0, -1.0]])
+    with pytest.raises(InfeasibleError, match="vertex 1 is not stable"):
+        quadratic_stability(None, [-np.eye(2), A_unstable])
+    # both vertices Hurwitz (eigenvalues -1), but their average has eigenvalue +4: no common Q
+    A1 = np.array([[-1.0, 10.0], [0.0, -1.0]])
+    with pytest.raises(InfeasibleError, match="no common Q|infeasible"):
+        quadratic_stability(None, [A1, A1.T])
