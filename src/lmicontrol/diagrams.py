@@ -23,7 +23,7 @@ deterministic (no randomness, no timestamps -- save with
 
 Examples
 --------
->>> from lmicontrol.diagrams import draw_diagram
+>>> from lmicontrol.diagrams import draw_diagram, diagram_texts
 >>> fig = draw_diagram("fig5_3")
 >>> "$K$" in diagram_texts(fig)
 True
@@ -37,7 +37,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-from matplotlib.patches import Circle, FancyArrowPatch, Polygon, Rectangle, Arc  # noqa: E402
+from matplotlib.patches import Circle, FancyArrowPatch, Polygon, Rectangle  # noqa: E402
 from matplotlib.text import Text  # noqa: E402
 
 from .errors import ConfigError  # noqa: E402
@@ -74,13 +74,13 @@ class Node:
         if side not in ("left", "right", "top", "bottom"):
             raise ConfigError(f"Node.side: side must be left, right, top or bottom, not {side!r}")
         if self.kind == "sum":
+            # on the circle: move along the side's tangent, then back onto the circle
             r = self.w / 2
-            angle = {"left": np.pi, "right": 0.0, "top": np.pi / 2, "bottom": -np.pi / 2}[side]
-            if offset:
-                angle += np.arcsin(np.clip(offset / r, -1, 1)) * (-1 if side == "left" else 1) \
-                    if side in ("left", "right") else -np.arcsin(np.clip(offset / r, -1, 1)) \
-                    * (-1 if side == "bottom" else 1)
-            return (self.x + r * np.cos(angle), self.y + r * np.sin(angle))
+            normal = {"left": (-1.0, 0.0), "right": (1.0, 0.0), "top": (0.0, 1.0), "bottom": (0.0, -1.0)}[side]
+            tangent = (0.0, 1.0) if side in ("left", "right") else (1.0, 0.0)
+            t = float(np.clip(offset, -r, r))
+            depth = np.sqrt(r * r - t * t)
+            return (self.x + t * tangent[0] + depth * normal[0], self.y + t * tangent[1] + depth * normal[1])
         dx, dy = self.w / 2, self.h / 2
         return {"left": (self.x - dx, self.y + offset), "right": (self.x + dx, self.y + offset),
                 "top": (self.x + offset, self.y + dy), "bottom": (self.x + offset, self.y - dy)}[side]
