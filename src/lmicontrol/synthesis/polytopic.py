@@ -725,10 +725,10 @@ class DescriptorCoverReport:
     small_gain_bound : float
         ``sum_j h_j ||E_c^-1 E_j||_2``.
     cover_error : float
-        ``max ||S_expl(p) - sum_i alpha_i(p) S_expl(Pi_i)||_2 / max ||S_expl(p)||_2``
+        ``max ||S_expl(p) - sum_i alpha_i(p) S_expl(Pi_i)||_2 / max ||S_expl(p) - S_expl(centre)||_2``
         over the samples (explicit system matrices ``[[E^-1 A, E^-1 B], [C, D]]``):
-        how far the vertex cover is from the true plant inside the box (0 for
-        parameter-independent ``E``).
+        the part of the parameter variation that the vertex cover misses inside
+        the box (0 for parameter-independent ``E``).
     """
 
     system: AffineParameterDependentSystem
@@ -841,11 +841,12 @@ def descriptor_to_polytopic(system: AffineParameterDependentSystem, nmeas: int, 
     except ConfigError as exc:
         raise ConfigError(f"descriptor_to_polytopic: {exc} (explicit form E(p)^-1 B2 must be constant)") from exc
     err, scale = 0.0, 0.0
+    M_centre = explicit_matrix(centre)
     for p in samples[len(corners):]:
         alpha = polytopic_coordinates(p, box)
         Mt = explicit_matrix(p)
         err = max(err, float(np.linalg.norm(Mt - sum(a * M for a, M in zip(alpha, vertex_mats)), 2)))
-        scale = max(scale, float(np.linalg.norm(Mt, 2)))
+        scale = max(scale, float(np.linalg.norm(Mt - M_centre, 2)))     # size of the parameter variation
     report = DescriptorCoverReport(system=system, nmeas=nmeas, ncon=ncon, E_invertible_proof=sg < 1.0,
                                    E_min_singular_value=smin, small_gain_bound=sg,
                                    cover_error=err / scale if scale > 0 else 0.0)
