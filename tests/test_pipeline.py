@@ -195,10 +195,10 @@ def test_unknown_figure_name_is_a_clear_error(tmp_path):
     assert proc.returncode != 0
     assert "unknown figure 'fig9_99'" in proc.stdout + proc.stderr
     assert "fig6_2" in proc.stdout + proc.stderr          # the message lists the figures that exist
-    proc = run_snakemake(workspace, "fig5_1", check=False)   # a diagram of the thesis, never computed
+    proc = run_snakemake(workspace, "fig5_13", check=False)   # a planned figure, not built yet
     assert proc.returncode != 0
     assert "does not build" in proc.stdout + proc.stderr
-    assert not (workspace / "fig9_99").exists() and not (workspace / "fig5_1").exists()
+    assert not (workspace / "fig9_99").exists() and not (workspace / "fig5_13").exists()
 
 
 def test_bad_config_fails_before_writing_anything(tmp_path):

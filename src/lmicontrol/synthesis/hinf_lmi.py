@@ -185,13 +185,14 @@ def _null(M, tol=1e-10):
     return sla.null_space(M, rcond=tol)
 
 
+_ACCEPT_UNKNOWN = True
 _SOLVER_OPTS = {
     # faer (supernodal dense-block LDL) on one thread: the KKT systems of these small
     # SDPs have dense PSD-cone blocks, on which it is 2.3x faster than the default
     # QDLDL (same iterates to printed precision; benchmarks/hinf_results.md).  Several
     # faer threads are slower on this 2-core machine than one.
     "CLARABEL": dict(tol_gap_abs=1e-8, tol_gap_rel=1e-8, tol_feas=1e-8, max_iter=100,
-                     direct_solve_method="faer", max_threads=1),
+                     direct_solve_method="faer", max_threads=1, accept_unknown=_ACCEPT_UNKNOWN),
     "SCS": dict(eps=1e-7, max_iters=20000),
 }
 
@@ -351,7 +352,8 @@ class _RSLmis:
 
         Bracketing: ``gamma_hi`` (default 1) is multiplied by 1.5, 1.5, then 4
         until feasible,
-        or, if feasible, divided by ``down`` until infeasible.  Then geometric
+        or, if feasible, divided by ``down``, ``down^2``, ``down^4``, ... until
+        infeasible.  Then geometric
         bisection.  ``start = (R, S)``: a point known to be feasible at
         ``gamma_hi`` (re-certified here, without a solve).  A gamma at which the solver fails
         or returns an uncertified point counts as infeasible, so the result is
@@ -386,16 +388,18 @@ class _RSLmis:
                 f"with trace(R) + trace(S) <= rs_bound (scaled coordinates). "
                 "Try a larger rs_bound or check the plant scaling.")
         if first:
-            # the first guess was feasible: look downwards geometrically
-            g, lo = hi, 0.0
+            # the first guess was feasible: look downwards with a growing step
+            # (down, down^2, down^4, ...), so that a poor first guess costs few solves
+            g, lo, step_down = hi, 0.0, down
             while g > 1e-8:
-                g = g / down
+                g = g / step_down
                 ok, R, S, rec = self.feasible(g, solver, False)
                 info["solver_steps"].append(rec)
                 if not ok:
                     lo = g
                     break
                 best = (g, R, S)
+                step_down = min(step_down ** 2, 1e3)
         else:
             lo = hi / step
         hi = best[0]
