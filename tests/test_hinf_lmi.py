@@ -5,8 +5,8 @@ Reference values:
 * RTAC (section 6.3): thesis gamma = 0.735;
 * manipulator (section 5.4.1): Riccati reference 0.9838 on a regularized plant
   (thesis 0.9877).  The LMI infimum is not attained (double integrators); the
-  kernel (bounded trace, (R, S)-balanced coordinates) lands at gamma = 0.9883,
-  verified closed-loop norm 0.9865 (measured, 0.5 % above the reference).
+  kernel (bounded trace, (R, S)-balanced coordinates) lands at gamma = 0.9880,
+  verified closed-loop norm 0.9864 (measured, 0.4 % above the reference).
 """
 import numpy as np
 import pytest
@@ -119,10 +119,10 @@ def test_manipulator_problem(manip_result):
     assert v["stable"] and v["spectral_abscissa"] < 0
     assert r.order == 10
     assert r.verified_norm <= r.gamma * (1 + 1e-6)
-    # Riccati reference (regularized plant) 0.9838; the kernel measured gamma = 0.9883,
-    # verified norm 0.9865 (without rs_balancing: 1.0026).  Bounds catch a regression.
+    # Riccati reference (regularized plant) 0.9838; the kernel measured gamma = 0.9880,
+    # verified norm 0.9864 (without rs_balancing: 1.0026).  Bounds catch a regression.
     assert 0.9838 * (1 - 1e-3) <= r.gamma <= 0.9838 * 1.01
-    assert r.gamma == pytest.approx(0.9883, abs=4e-3)
+    assert r.gamma == pytest.approx(0.9880, abs=4e-3)
     assert 0.9838 * (1 - 1e-3) <= r.verified_norm <= r.gamma
     # independent re-check of the returned controller on the unmodified plant
     v2 = verify_controller(P, r.controller, s["n_y"], s["n_u"], r.gamma)
