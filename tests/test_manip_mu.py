@@ -1,0 +1,102 @@
+"""Generalized plant of Figure 5.12 (thesis 5.4.2) for the manipulator mu-synthesis.
+
+References are independent of the plant builder: the Jacobian linearization
+``TwoLinkManipulator.linearize`` (5.3.3)-(5.3.4), the weights evaluated as
+rational functions, and the inertia matrix ``H(q2)`` of (5.2.2)-(5.2.4).
+"""
+import numpy as np
+import pytest
+
+from lmicontrol.analysis.mu import frequency_response_matrices
+from lmicontrol.case_studies import design_weights, manipulator
+from lmicontrol.config import load_config
+from lmicontrol.errors import ConfigError
+from lmicontrol.interconnect import manipulator_mu_plant
+from lmicontrol.lft import upper_lft
+
+OMEGA = np.logspace(-3, 3, 13)
+
+
+@pytest.fixture(scope="module")
+def setup():
+    cfg = load_config("config/config.yaml")
+    man = manipulator(cfg)
+    w = design_weights(cfg, "manip_mu")
+    P, info = manipulator_mu_plant(man.params, w)
+    return man, w, P, info
+
+
+def _close(P, q2, Delta):
+    """Close [delta1 I2, delta2 I2, Delta] = [cos q2 I2, sin q2 I2, Delta] (upper LFT, w = Theta z)."""
+    Theta = np.zeros((6, 6))
+    Theta[0:2, 0:2] = np.cos(q2) * np.eye(2)
+    Theta[2:4, 2:4] = np.sin(q2) * np.eye(2)
+    Theta[4:6, 4:6] = Delta
+    return upper_lft(P, Theta, 6)
+
+
+def test_layout_and_structures(setup):
+    man, w, P, info = setup
+    # 4 manipulator states + 2x2 (W1) + 0 (W2 static) + 2x2 (Wu)
+    assert (P.ninputs, P.noutputs, P.nstates) == (10, 12, 12)
+    assert info["rp_thesis"].n_w == 8 and info["rp_thesis"].n_z == 10
+    assert info["rp_true"].n_w == 8 and info["rp_true"].n_z == 10
+    assert info["uncertainty_thesis"].all_full and not info["uncertainty_true"].all_full
+    # the last 2 inputs are u, the last 2 outputs are y; y = r - q has no feedthrough from u
+    assert np.allclose(np.asarray(P.D)[10:12, 8:10], 0.0)
+
+
+@pytest.mark.parametrize("q2_deg", [0.0, 30.0, 120.0, 180.0, 250.0])
+def test_nominal_closure_reproduces_linearization(setup, q2_deg):
+    man, w, P, info = setup
+    q2 = np.deg2rad(q2_deg)
+    Pc = _close(P, q2, np.zeros((2, 2)))        # inputs [r, u], outputs [W1 e, W2 u, y]
+    F = frequency_response_matrices(Pc, OMEGA)
+    G = frequency_response_matrices(man.linearize(0.0, q2), OMEGA)
+    W1 = w["W1"](1j * OMEGA)[:, None, None]
+    W2 = w["W2"](1j * OMEGA)[:, None, None]
+    I2 = np.eye(2)
+    scale = np.abs(G).max(axis=(1, 2))[:, None, None]
+    assert np.max(np.abs(F[:, 4:6, 2:4] + G) / scale) < 1e-8          # y = r - G u
+    assert np.max(np.abs(F[:, 4:6, 0:2] - I2)) < 1e-10
+    assert np.max(np.abs(F[:, 0:2, 2:4] + W1 * G) / (np.abs(W1) * scale)) < 1e-8   # W1 e
+    assert np.max(np.abs(F[:, 0:2, 0:2] - W1 * I2) / np.abs(W1)) < 1e-8
+    assert np.max(np.abs(F[:, 2:4, 2:4] - W2 * I2)) < 1e-10                          # W2 u
+
+
+def test_constant_Delta_is_input_multiplicative(setup):
+    man, w, P, info = setup
+    rng = np.random.default_rng(7)
+    Delta = rng.uniform(-1.0, 1.0, (2, 2))
+    q2 = np.deg2rad(30.0)
+    Pc = _close(P, q2, Delta)
+    F = frequency_response_matrices(Pc, OMEGA)
+    G = frequency_response_matrices(man.linearize(0.0, q2), OMEGA)
+    Wu = w["Wu"](1j * OMEGA)
+    expected = np.stack([-G[k] @ (np.eye(2) + Wu[k] * Delta) for k in range(OMEGA.size)])
+    scale = np.abs(expected).max(axis=(1, 2))[:, None, None]
+    assert np.max(np.abs(F[:, 4:6, 2:4] - expected) / scale) < 1e-8
+
+
+def test_delta_loop_determinant_is_inertia_determinant(setup):
+    """det(I - D11 diag(d1 I, d2 I)) = det H(d1, d2) / det H0 for any (d1, d2), not only on the circle."""
+    man, w, P, info = setup
+    a1, a2, a3, a4 = man.params.inertia_constants
+    D11 = np.asarray(P.D)[0:4, 0:4]
+    H0 = np.array([[a1, a2], [a2, a2]])
+    Mm = np.array([[2.0, 1.0], [1.0, 0.0]])
+    rng = np.random.default_rng(3)
+    for d1, d2 in rng.uniform(-1.2, 1.2, (6, 2)):
+        lhs = np.linalg.det(np.eye(4) - D11 @ np.kron(np.diag([d1, d2]), np.eye(2)))
+        H = H0 + (d1 * a3 + d2 * a4) * Mm
+        assert lhs == pytest.approx(np.linalg.det(H) / np.linalg.det(H0), rel=1e-10, abs=1e-12)
+    # on the circle d = (cos q2, sin q2) it is H(q2) of (5.2.2)-(5.2.4)
+    q2 = 0.7
+    lhs = np.linalg.det(np.eye(4) - D11 @ np.kron(np.diag([np.cos(q2), np.sin(q2)]), np.eye(2)))
+    assert lhs == pytest.approx(np.linalg.det(man.inertia_matrix(q2)) / np.linalg.det(H0), rel=1e-10)
+
+
+def test_missing_weight_raises(setup):
+    man, w, P, info = setup
+    with pytest.raises(ConfigError, match="Wu"):
+        manipulator_mu_plant(man.params, {"W1": w["W1"], "W2": w["W2"]})
