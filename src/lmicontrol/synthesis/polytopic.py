@@ -65,6 +65,7 @@ the last ``ncon`` inputs are ``u``, the last ``nmeas`` outputs are ``y``, and
 from __future__ import annotations
 
 import time
+import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -74,6 +75,7 @@ import cvxpy as cp
 from ..errors import ConfigError, InfeasibleError, NotStabilizableError, SolverError, VerificationError
 from ..analysis.verify import closed_loop, partition_plant, verify_controller
 from ..lft import AffineParameterDependentSystem, ParameterBox
+from . import hinf_lmi as _hinf_lmi
 from .hinf_lmi import (_RSLmis, _Scaled, _balance_states, _null, _solve_theta, _solve_theta_congruence,
                        _sym, check_stabilizable_detectable)
 
@@ -318,6 +320,57 @@ def polytopic_plant_from_affine(system: AffineParameterDependentSystem, nmeas: i
     return PolytopicPlant(vertices, nmeas, ncon, box=system.box, common_rtol=common_rtol)
 
 
+# --------------------------------------------------------------------------- solver settings
+# Clarabel settings tried in turn for the multi-vertex (R, S) problems.  Measured on the
+# manipulator problem of section 5.4.3 (benchmarks/polytopic_results.md): with the kernel's
+# settings Clarabel stops with NumericalError at its first iteration as soon as two vertex
+# LMIs share (R, S) -- even for two *identical* vertices, and also with the W2 pole moved from
+# 1e7 to 1e3 -- while with Clarabel's dynamic regularization of the LDL pivots switched off
+# the same problems solve in ~30 iterations to certified points.  The trigger is the
+# vertex-independent part of the LMIs (the W1 block of (3.5.2) is identical at all vertices),
+# which makes the KKT systems nearly singular in the directions shared by the vertex blocks.
+# Solver settings change only how a point is found: every point is still certified in numpy.
+_CLARABEL_OPTION_SETS = (
+    dict(dynamic_regularization_enable=False),
+    {},                                             # the LTI kernel's settings
+    dict(dynamic_regularization_enable=False, chordal_decomposition_enable=False),
+)
+
+
+def _run_polytopic_solver(prob, solver):
+    """Solve ``prob`` with ``solver``; for Clarabel try the option sets of ``_CLARABEL_OPTION_SETS`` in turn.
+
+    Returns after the first set with which the solver returns a status (a
+    :class:`cvxpy.error.SolverError` -- Clarabel's NumericalError -- moves on to
+    the next set; the last one is re-raised).  Other solvers use
+    :func:`lmicontrol.synthesis.hinf_lmi._run_solver` unchanged.
+    """
+    if solver != "CLARABEL":
+        _hinf_lmi._run_solver(prob, solver)
+        return
+    last = None
+    saved = dict(_hinf_lmi._SOLVER_OPTS["CLARABEL"])
+    for extra in _CLARABEL_OPTION_SETS:
+        opts = dict(saved, **extra)
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", UserWarning)
+                try:
+                    prob.solve(solver="CLARABEL", **opts)
+                except cp.error.SolverError:
+                    raise
+                except Exception as exc:  # clarabel wheel without faer ("Bad settings")
+                    if "direct_solve_method" not in str(exc):
+                        raise
+                    opts.pop("direct_solve_method", None)
+                    opts.pop("max_threads", None)
+                    prob.solve(solver="CLARABEL", **opts)
+            return
+        except cp.error.SolverError as exc:
+            last = exc
+    raise last
+
+
 # --------------------------------------------------------------------------- the vertex LMIs
 class _VertexData:
     """Per-vertex data in the layout :meth:`_RSLmis.lmi_r` / :meth:`_RSLmis.lmi_s` expect."""
@@ -375,6 +428,52 @@ class _PolytopicRSLmis(_RSLmis):
         eR = np.array([np.linalg.eigvalsh(_sym(_RSLmis.lmi_r(vd, R, g, np))).max() for vd in self.vertex_data])
         eS = np.array([np.linalg.eigvalsh(_sym(_RSLmis.lmi_s(vd, S, g, np))).max() for vd in self.vertex_data])
         return eR, eS
+
+    def feasible(self, gamma, solver, fallback=False):
+        """Certified feasibility at ``gamma`` (as :meth:`_RSLmis.feasible`, with :func:`_run_polytopic_solver`)."""
+        self.g.value = float(gamma)
+        t0 = time.perf_counter()
+        status, used = "solver failed", None
+        for s in [solver] + ([x for x in ("CLARABEL", "SCS") if x != solver] if fallback else []):
+            try:
+                _run_polytopic_solver(self.prob, s)
+                status, used = self.prob.status, s
+            except cp.error.SolverError:
+                status, used = "solver failed", s
+                continue
+            if status in (cp.INFEASIBLE, cp.INFEASIBLE_INACCURATE):
+                break
+            if self.R.value is not None:
+                chk = self.check(self.R.value, self.S.value, gamma)
+                if max(chk) < 0:
+                    return True, self.R.value, self.S.value, dict(
+                        step=f"feasibility gamma={gamma:.6g}", solver=s, status=status,
+                        time=time.perf_counter() - t0, check=chk)
+                status = f"{status} (point fails certificate)"
+        return False, None, None, dict(step=f"feasibility gamma={gamma:.6g}", solver=used, status=status,
+                                       time=time.perf_counter() - t0, check=None)
+
+    def center(self, gamma, etas, solver, fallback, info, margin=None):
+        """Centering as :meth:`_RSLmis.center` (all vertices), solved with :func:`_run_polytopic_solver`."""
+        self.g.value = float(gamma)
+        self.cmargin.value = max(self.margin, margin or 0.0)
+        for eta in etas:
+            self.eta.value = float(eta)
+            t0 = time.perf_counter()
+            try:
+                _run_polytopic_solver(self.prob_c, solver)
+                status = self.prob_c.status
+            except cp.error.SolverError:
+                status = "solver failed"
+            rec = dict(step=f"centering gamma={gamma:.6g} eta={eta:g}", solver=solver, status=status,
+                       time=time.perf_counter() - t0, check=None)
+            info["solver_steps"].append(rec)
+            if status in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE) and self.R.value is not None:
+                chk = self.check(self.R.value, self.S.value, gamma)
+                rec["check"] = chk
+                if max(chk) < 0:
+                    return eta, self.R.value, self.S.value
+        return None, None, None
 
     def check(self, R, S, g):
         """Worst vertex of (3.5.1), (3.5.2), and minus the smallest eigenvalue of (3.5.3)."""
