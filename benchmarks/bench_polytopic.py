@@ -88,8 +88,14 @@ def main():
         t0 = time.perf_counter()
         try:
             Es, As = descriptor_closed_loop_vertices(system, res, nmeas, ncon)
-            qs = quadratic_stability(Es, As)
-            qtxt = f"Q found ({qs.relaxation}, margin {qs.margin:.2g})"
+            qtxt = None
+            for solver in ("CLARABEL", "SCS"):      # Clarabel can stop with NumericalError here too
+                try:
+                    qs = quadratic_stability(Es, As, solver=solver)
+                    qtxt = f"Q found ({qs.relaxation}, {solver}, margin {qs.margin:.2g})"
+                    break
+                except Exception as exc:
+                    qtxt = f"{type(exc).__name__} ({solver})"
         except Exception as exc:
             qtxt = f"{type(exc).__name__}"
         tq = time.perf_counter() - t0

@@ -211,3 +211,40 @@ def test_quadratic_stability_infeasible_cases():
     A1 = np.array([[-1.0, 10.0], [0.0, -1.0]])
     with pytest.raises(InfeasibleError, match="no common Q|infeasible"):
         quadratic_stability(None, [A1, A1.T])
+
+
+# ----------------------------------------------------------------------------- manipulator 5.4.3 regression
+def test_manipulator_two_vertex_lmis_certified_and_controller_verified():
+    """Regression: two vertices of the 5.4.3 problem used to stop Clarabel with NumericalError at its
+    first iteration (kernel settings); with dynamic regularization off they give certified points.
+
+    Independent checks: each vertex LMI is re-evaluated by a *single-vertex* LTI instance
+    (``_RSLmis`` of ``hinf_lmi``), and the controllers built at a fixed gamma are checked on the
+    true descriptor plant (frozen E(p)^-1 A(p)) at both vertices and on the segment between them
+    with SLICOT's H-infinity norm.
+    """
+    from lmicontrol.synthesis.hinf_lmi import _Scaled, _balance_states
+    from lmicontrol.synthesis.polytopic import _PolytopicRSLmis, manipulator_polytopic_problem
+    system, nmeas, ncon = manipulator_polytopic_problem()
+    plant, report = descriptor_to_polytopic(system, nmeas, ncon, n_check=20)
+    corners = box_corners(system.box)
+    idx = [0, 1]                               # p = (-1.2, -6, -6) and (-1.2, -6, +6)
+    parts = [plant.parts[i] for i in idx]
+    t = _balance_states(parts[0]["A"], np.hstack([parts[0]["B1"], parts[0]["B2"]]),
+                        np.vstack([parts[0]["C1"], parts[0]["C2"]]))
+    scs = [_Scaled(q, t, True) for q in parts]
+    lmis = _PolytopicRSLmis(scs, 1e7, 1e-8)
+    ok, R, S, rec = lmis.feasible(10.0, "CLARABEL")
+    assert ok, rec
+    for sc in scs:                              # single-vertex certificate, computed independently
+        eR, eS, eC = sc.lmis(1e7, 1e-8).check(R, S, 10.0)
+        assert eR < 0 and eS < 0 and eC < 0
+    sub = PolytopicPlant([plant.vertices[i] for i in idx], nmeas, ncon)
+    res = polytopic_hinf(sub, gamma=20.0, n_verify=0)
+    for lam in (0.0, 0.3, 0.7, 1.0):
+        p = (1 - lam) * corners[idx[0]] + lam * corners[idx[1]]
+        K = res.controller_at_weights([1 - lam, lam])
+        cl = closed_loop(report.frozen_plant(p), K, nmeas, ncon)
+        assert np.max(np.linalg.eigvals(cl.A).real) < 0
+        # on this edge only p3 varies and E(p) depends on p1 only: the cover is exact here
+        assert hinf_norm(cl)[0] <= 20.0 * (1 + 1e-6)
