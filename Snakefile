@@ -49,6 +49,7 @@ rule all:
         lambda wildcards: [f for tag in IMPLEMENTED_FIGURES for f in figure_outputs(tag)],
         lambda wildcards: TABLES,
         "results/summary.json",
+        "results/reproduction_report.md",
         "results/environment.json",
     default_target: True
 

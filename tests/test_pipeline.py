@@ -3,7 +3,7 @@
 These are the "CI checks of cached numeric results": the pipeline is run from
 scratch and results/summary.json is compared with the committed reference
 numbers in tests/reference/summary.json (tight tolerance) and with the thesis's
-values (tests/reference/thesis_values.yaml, loose tolerance).
+values (config/thesis_values.yaml, loose tolerance).
 """
 import hashlib
 import json
@@ -92,7 +92,7 @@ def test_summary_matches_committed_reference(built):
 
 def test_summary_agrees_with_thesis_values(built):
     summary = json.loads((built / "results" / "summary.json").read_text())
-    thesis = yaml.safe_load((REPO / "tests" / "reference" / "thesis_values.yaml").read_text())
+    thesis = yaml.safe_load((REPO / "config" / "thesis_values.yaml").read_text())
     assert summary["figB_1"]["det_min"] == pytest.approx(thesis["figB_1"]["det_min"]["value"], abs=1e-3)
     assert summary["figB_1"]["always_positive"] is True
     # Figure 6.2: the peak sits near sqrt(k/(M+m)) = 11.3 rad/s; the thesis reads "approximately 12"
@@ -104,7 +104,7 @@ def test_summary_agrees_with_thesis_values(built):
 
 def test_hinf_designs_against_thesis(built):
     summary = json.loads((built / "results" / "summary.json").read_text())
-    thesis = yaml.safe_load((REPO / "tests" / "reference" / "thesis_values.yaml").read_text())
+    thesis = yaml.safe_load((REPO / "config" / "thesis_values.yaml").read_text())
     manip, rtac = summary["manip_hinf"], summary["rtac_hinf"]
     # 5.4.1: 10 states, gamma 0.9877 (the LMI infimum is not attained: we land slightly above)
     assert manip["order"] == thesis["manip_hinf"]["order"]["value"]
@@ -130,7 +130,7 @@ def test_hinf_designs_against_thesis(built):
 
 def test_missile_design_against_thesis(built):
     summary = json.loads((built / "results" / "summary.json").read_text())
-    thesis = yaml.safe_load((REPO / "tests" / "reference" / "thesis_values.yaml").read_text())
+    thesis = yaml.safe_load((REPO / "config" / "thesis_values.yaml").read_text())
     design = summary["missile_gs"]
     assert design["order"] == thesis["missile_gs"]["order"]["value"]
     assert design["gamma"] == pytest.approx(thesis["missile_gs"]["gamma"]["value"], rel=0.1)
@@ -145,7 +145,7 @@ def test_missile_design_against_thesis(built):
 
 def test_rtac_gain_scheduled_design(built):
     summary = json.loads((built / "results" / "summary.json").read_text())
-    thesis = yaml.safe_load((REPO / "tests" / "reference" / "thesis_values.yaml").read_text())
+    thesis = yaml.safe_load((REPO / "config" / "thesis_values.yaml").read_text())
     design = summary["rtac_gs"]
     assert design["order"] == thesis["rtac_gs"]["order"]["value"]
     assert design["frozen_points"] >= 200 and design["frozen_worst_norm"] <= design["gamma"] * (1 + 1e-6)
@@ -165,6 +165,14 @@ def test_tables_and_provenance(built):
     assert "| Spring stiffness | k | 186.3 | N/m |" in table
     env = json.loads((built / "results" / "environment.json").read_text())
     assert env["packages"]["numpy"] and env["python"].startswith("3.")
+    # the reproduction report: every implemented figure linked, thesis values next to the summary's
+    report = (built / "results" / "reproduction_report.md").read_text()
+    figures = yaml.safe_load((REPO / "config" / "figures.yaml").read_text())["figures"]
+    built_tags = [tag for tag, fig in figures.items() if fig["status"] == "implemented"]
+    assert f"{len(built_tags)} of the 49 figures" in report
+    assert all(f"(../figures/{tag}.png)" in report for tag in built_tags)
+    summary = json.loads((built / "results" / "summary.json").read_text())
+    assert f"| RTAC H∞ γ | 0.735 | {summary['rtac_hinf']['gamma']:.5g} |" in report
 
 
 def test_two_clean_runs_are_byte_identical(built, tmp_path):

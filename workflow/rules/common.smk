@@ -27,6 +27,23 @@ rule summary:
         "../scripts/summary.py"
 
 
+# Thesis values (references only) next to the reproduced numbers, and the figure list.
+rule reproduction_report:
+    input:
+        summary="results/summary.json",
+        thesis_values="config/thesis_values.yaml",
+        figures="config/figures.yaml",
+    output:
+        report="results/reproduction_report.md",
+    log:
+        "logs/reproduction_report.log",
+    localrule: True
+    conda:
+        "../envs/lmicontrol.yaml"
+    script:
+        "../scripts/reproduction_report.py"
+
+
 # H-infinity synthesis by LMIs (section 3.5.3) for any design whose augmented
 # plant is cached as results/{design}/plant.npz.  The controller is verified
 # independently (stability and closed-loop norm by a second method) before it

@@ -1,0 +1,51 @@
+# Headline numbers stated in the thesis, with their sections.  They are
+# references only -- for the tests and the reproduction report
+# (results/reproduction_report.md) -- and never inputs to any computation.
+#
+# Each entry: value, section (where the thesis states it), quantity (a label),
+# kind (value: compare; upper_bound: the thesis states "within" / "less than";
+# lower_bound: "more than"), unit, and summary: the dotted path of the
+# reproduced number in results/summary.json (omitted while the design is not
+# built).  note: a pointer to docs/assumptions.md where they differ.
+figB_1:
+  det_min: {value: 0.859, section: "Appendix B, Figure B.1 (minimum of det H for Table 5.1)",
+            quantity: "min det H(q2)", kind: value, summary: figB_1.det_min}
+fig6_2:
+  resonance_rad_s: {value: 12.0, section: "6.4: 'resonant frequency ... approximately 12 rad/sec from Figure 6.2'",
+                    quantity: "RTAC open-loop resonance", unit: rad/s, kind: value, summary: fig6_2.resonance_rad_s,
+                    note: "the thesis reads it off a plot; sqrt(k/(M+m)) = 11.31"}
+manip_hinf:
+  gamma: {value: 0.9877, section: "5.4.1", quantity: "manipulator H∞ γ", kind: value, summary: manip_hinf.gamma,
+          note: "assumptions 24: the LMI infimum is not attained"}
+  order: {value: 10, section: "5.4.1", quantity: "manipulator H∞ controller order", kind: value,
+          summary: manip_hinf.order}
+  settling_time_s: {value: 7.0, section: "5.4.1, Figure 5.7", quantity: "manipulator step settling time", unit: s,
+                    kind: value, summary: manip_hinf_linear.settling_time_s}
+manip_mu:
+  order: {value: 36, section: "5.4.2", quantity: "μ-controller order", kind: value}
+  mu_peak: {value: 1.28, section: "5.4.2, Figure 5.13 (at 4.94 rad/s)", quantity: "robust-stability μ peak",
+            kind: value}
+  rp_mu_peak: {value: 1.45, section: "5.4.2, Figure 5.14 (at 0.17 rad/s)", quantity: "robust-performance μ peak",
+               kind: value}
+manip_lpv:
+  gamma: {value: 1.87, section: "5.4.3 (polytopic, 8 vertices, 12 states)", quantity: "manipulator polytopic γ",
+          kind: value, note: "assumptions 35"}
+rtac_hinf:
+  gamma: {value: 0.735, section: "6.3", quantity: "RTAC H∞ γ", kind: value, summary: rtac_hinf.gamma}
+  settling_time_s: {value: 2.0, section: "6.3, Figure 6.6", quantity: "RTAC impulse settling time", unit: s,
+                    kind: upper_bound, summary: rtac_hinf_impulse.settling_time_s}
+rtac_gs:
+  gamma: {value: 2.9, section: "6.4.1", quantity: "RTAC LFT gain-scheduled γ", kind: value, summary: rtac_gs.gamma,
+          note: "assumptions 23: provably out of reach of these LMIs (γ > 4.03 needed)"}
+  order: {value: 6, section: "6.4.1", quantity: "RTAC LFT controller order", kind: value, summary: rtac_gs.order}
+  sin_2pi_theta_deg: {value: 15.0, section: "6.4.1, Figure 6.11", quantity: "RTAC θ peak, d = sin 2πt", unit: deg,
+                      kind: upper_bound, summary: rtac_gs_simulations.sin_2pi.peak_theta_deg}
+  sin_12_theta_deg: {value: 35.0, section: "6.4.1, Figure 6.12", quantity: "RTAC θ peak, d = sin 12t", unit: deg,
+                     kind: upper_bound, summary: rtac_gs_simulations.sin_12.peak_theta_deg,
+                     note: "assumptions 23 (γ 6.68 instead of 2.9)"}
+missile_gs:
+  gamma: {value: 0.33, section: "7.3.1", quantity: "missile LFT γ", kind: value, summary: missile_gs.gamma,
+          note: "assumptions 25"}
+  order: {value: 6, section: "7.3.1", quantity: "missile controller order", kind: value, summary: missile_gs.order}
+  settling_time_s: {value: 0.5, section: "7.3.2 (specification, trajectory 1)", quantity: "missile settling time, trajectory 1 (5 % band)",
+                    unit: s, kind: upper_bound, summary: missile_gs_simulation.trajectory_1.settling_time_5pct_s}
