@@ -65,3 +65,133 @@ def frozen_lft_controller(controller, meta: dict, p):
     from .lft import theta_matrix, lower_lft
     blocks = meta["block_sizes"]
     return lower_lft(controller, theta_matrix(lft_controller_box(meta).normalize(p), blocks), int(sum(blocks)))
+
+
+# ----------------------------------------------------------------------------- section 5.4.2
+#: Frequency grid of the manipulator D-K iteration (rad/s): 61 log-spaced points, 10 per
+#: decade from 1e-3 to 1e3 -- it covers the weight corners (W1: 0.003, 0.6; Wu: 2, 200) and
+#: the thesis's mu peaks (0.17 and 4.94 rad/s).  Not stated in the thesis (docs/assumptions.md 30).
+MANIP_MU_OMEGA = np.logspace(-3.0, 3.0, 61)
+
+
+def manip_mu_problem(config: dict):
+    """Manipulator model, (5.4.5) weights and the generalized plant of Figure 5.12 (section 5.4.2)."""
+    from .interconnect import manipulator_mu_plant
+    man = manipulator(config)
+    weights = design_weights(config, "manip_mu")
+    plant, info = manipulator_mu_plant(man.params, weights)
+    return man, weights, plant, info
+
+
+def fixed_q2_closed_loop(closed_loop_sys, q2: float):
+    """``F_U(N, diag(cos q2 I2, sin q2 I2))``: the delta-channels of the closed loop closed at ``q2``.
+
+    ``closed_loop_sys`` is ``F_l(P, K)`` of :func:`~lmicontrol.interconnect.manipulator_mu_plant`
+    (inputs ``[w_delta1, w_delta2, w_Delta, r]``, outputs ``[z_delta1, z_delta2, z_Delta, W1 e, W2 u]``);
+    the result has inputs ``[w_Delta, r]`` and outputs ``[z_Delta, W1 e, W2 u]`` -- the
+    "actual" analysis of Figures 5.17-5.18, where only the 2x2 complex Delta remains.
+    """
+    from .lft import upper_lft
+    Theta = np.zeros((4, 4))
+    Theta[0:2, 0:2] = np.cos(q2) * np.eye(2)
+    Theta[2:4, 2:4] = np.sin(q2) * np.eye(2)
+    return upper_lft(closed_loop_sys, Theta, 4)
+
+
+def manip_mu_fixed_q2_analysis(closed_loop_sys, q2_values, omega, *, worst_case: bool = False,
+                               alpha: float = 1.0):
+    """Per-q2 robust stability / performance with only the 2x2 complex Delta (Figures 5.17-5.18).
+
+    For each ``q2`` (radians) the delta-channels are closed at ``(cos q2, sin q2)``
+    (:func:`fixed_q2_closed_loop`); robust stability is ``mu`` of the Delta channel
+    (a single full block, so ``mu = sigma_max``) and robust performance is ``mu``
+    of ``[Delta, performance]``.  With ``worst_case`` the worst-case gain
+    ``max_{||Delta||_inf <= alpha} ||F_U(N_q2, Delta)||_inf`` (upper bound) is also computed.
+
+    Returns
+    -------
+    list of dict
+        Per ``q2``: ``q2``, ``stable`` (nominal closed loop at ``q2``), ``rs_peak``,
+        ``rs_frequency``, ``rp_peak``, ``rp_frequency`` and (``worst_case``) ``wc_upper``,
+        ``wc_lower``, ``wc_frequency``.
+    """
+    from .analysis.mu import BlockStructure, robust_stability_performance, worst_case_gain
+    unc = BlockStructure.full(2, 2)
+    out = []
+    for q2 in np.atleast_1d(np.asarray(q2_values, float)):
+        Nq = fixed_q2_closed_loop(closed_loop_sys, q2)
+        stable = bool(np.max(np.linalg.eigvals(np.asarray(Nq.A)).real) < 0) if Nq.nstates else True
+        row = {"q2": float(q2), "stable": stable}
+        rs, rp = robust_stability_performance(Nq, omega, unc, 2, 4)
+        row.update(rs_peak=rs.peak_upper, rs_frequency=rs.peak_frequency,
+                   rp_peak=rp.peak_upper, rp_frequency=rp.peak_frequency, rs=rs, rp=rp)
+        if worst_case and stable:
+            wc = worst_case_gain(Nq, unc, alpha, omega)
+            row.update(wc=wc)
+        out.append(row)
+    return out
+
+
+def manip_mu_design(config: dict, *, omega=None, d_order: int = 2, max_iter: int = 6, rtol: float = 0.01,
+                    hinf_options: dict | None = None, true_structure: bool = True):
+    """mu-synthesis of section 5.4.2 by D-K iteration (thesis 3.6.1) on the plant of Figure 5.12.
+
+    Uncertainty treatment for the synthesis as in the thesis (mu-Toolbox
+    ``dkitgui``): ``delta1``, ``delta2`` as *non-repeated* complex 2x2 full
+    blocks, the unmodelled dynamics ``Delta`` a full 2x2 block, and a full
+    2x4 performance block (``r -> [W1 e, W2 u]``).  Controller order =
+    12 (plant and weights) + ``d_order`` x 4 (channels per block) x 3
+    (fitted blocks): ``d_order = 2`` gives the thesis's 36 (section 5.4.2).
+
+    Parameters
+    ----------
+    config : dict
+        Project configuration (``manipulator.parameters``, ``designs.manip_mu.weights``).
+    omega : array_like, optional
+        Frequency grid of the mu analysis and of the D fit (default
+        :data:`MANIP_MU_OMEGA`).
+    d_order : int
+        Order of every fitted D-scale.
+    max_iter, rtol : int, float
+        Passed to :func:`~lmicontrol.synthesis.dk_iteration.dk_iteration`.
+    hinf_options : dict, optional
+        Keyword arguments of ``hinfsyn_lmi`` for every K-step.
+    true_structure : bool
+        Also compute the mu curves of the final controller for the *true*
+        structure (``delta1 I2``, ``delta2 I2`` repeated scalars -- real, treated
+        as complex by :mod:`lmicontrol.analysis.mu`).
+
+    Returns
+    -------
+    dict
+        ``controller`` (``u = K e``), ``dk`` (:class:`DKIterationResult`, its
+        ``history`` is the D-K history), ``closed_loop``, ``plant``, ``info``
+        (plant channel sizes and structures), ``omega``, ``rs_thesis``,
+        ``rp_thesis`` (mu bounds for the thesis structure), ``rs_true``,
+        ``rp_true`` (true repeated structure; None unless ``true_structure``),
+        ``timings`` (seconds).
+    """
+    import time
+    from .analysis.mu import robust_stability_performance
+    from .synthesis.dk_iteration import dk_iteration
+    t0 = time.perf_counter()
+    _, _, plant, info = manip_mu_problem(config)
+    omega = MANIP_MU_OMEGA if omega is None else np.asarray(omega, float)
+    dk = dk_iteration(plant, info["rp_thesis"], info["nmeas"], info["ncon"], omega=omega, d_order=d_order,
+                      max_iter=max_iter, rtol=rtol, hinf_options=hinf_options, final_analysis=False)
+    t_dk = time.perf_counter() - t0
+    N = dk.closed_loop
+    t1 = time.perf_counter()
+    rs_thesis, rp_thesis = robust_stability_performance(N, omega, info["uncertainty_thesis"], 2, 4)
+    t_thesis = time.perf_counter() - t1
+    rs_true = rp_true = None
+    t_true = 0.0
+    if true_structure:
+        t1 = time.perf_counter()
+        rs_true, rp_true = robust_stability_performance(N, omega, info["uncertainty_true"], 2, 4)
+        t_true = time.perf_counter() - t1
+    return {"controller": dk.controller, "dk": dk, "closed_loop": N, "plant": plant, "info": info,
+            "omega": omega, "rs_thesis": rs_thesis, "rp_thesis": rp_thesis, "rs_true": rs_true,
+            "rp_true": rp_true,
+            "timings": {"dk_iteration": t_dk, "mu_thesis_structure": t_thesis, "mu_true_structure": t_true,
+                        "total": time.perf_counter() - t0}}
