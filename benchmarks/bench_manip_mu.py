@@ -106,37 +106,90 @@ def report(design, extra, lines):
     return out
 
 
+def kstep_reproducer(cfg, d_order, omega):
+    """Reproducer of the failing K-step: iteration-2 scaled plant of the D-K iteration.
+
+    The plain H-infinity controller ``K1`` of iteration 1 is a feasible (lower-order)
+    controller for the scaled plant ``D_L P D_R^-1``, so the LMIs of ``hinfsyn_lmi`` must be
+    feasible for every gamma above ``||D_L F_l(P, K1) D_R^-1||_inf``; a failure there is numerical.
+    """
+    from lmicontrol.analysis.mu import mu_frequency_response
+    from lmicontrol.analysis.norms import hinf_norm
+    from lmicontrol.analysis.verify import closed_loop
+    from lmicontrol.errors import SynthesisError
+    from lmicontrol.synthesis.dk_iteration import fit_dscale, scale_plant
+    from lmicontrol.synthesis.hinf_lmi import hinfsyn_lmi
+    _, _, P, info = cs.manip_mu_problem(cfg)
+    blocks = info["rp_thesis"]
+    K1 = hinfsyn_lmi(P, 2, 2).controller
+    mu = mu_frequency_response(closed_loop(P, K1, 2, 2), omega, blocks)
+    dmag = mu.dscale_magnitudes()
+    fits = [fit_dscale(omega, dmag[:, i], d_order, weight=mu.upper) for i in range(3)] + [None]
+    Ps = scale_plant(P, blocks, fits, 2, 2)
+    achieved = float(hinf_norm(closed_loop(Ps, K1, 2, 2)))
+    roots = [np.concatenate([np.roots(f.tf.num[0][0]), np.roots(f.tf.den[0][0])]) for f in fits[:3]]
+    t0 = time.perf_counter()
+    try:
+        res = hinfsyn_lmi(Ps, 2, 2)
+        outcome = (f"succeeded: gamma = {res.gamma:.4g}, verified {res.verified_norm:.4g}, "
+                   f"{len(res.info['solver_steps'])} solver steps")
+    except SynthesisError as exc:
+        outcome = f"{type(exc).__name__}: {exc}"
+    return {"d_order": d_order, "states": Ps.nstates, "K1_scaled_norm": achieved, "outcome": outcome,
+            "time": time.perf_counter() - t0,
+            "root_range": (float(min(np.abs(r).min() for r in roots)), float(max(np.abs(r).max() for r in roots))),
+            "dmag_range": (float(np.nanmin(dmag[:, :3])), float(np.nanmax(dmag[:, :3])))}
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--max-iter", type=int, default=6)
-    ap.add_argument("--d-order", type=int, default=2)
+    ap.add_argument("--d-orders", type=int, nargs="+", default=[2, 0],
+                    help="D-scale orders to run (2 gives the thesis's 36-state controller)")
     ap.add_argument("--no-true-structure", action="store_true")
     ap.add_argument("--no-worst-case", action="store_true")
+    ap.add_argument("--reproducer", type=int, nargs="*", default=[],
+                    help="D orders for which the iteration-2 K-step is rerun standalone")
     ap.add_argument("--output", default=str(ROOT / "benchmarks" / "mu_design_results.md"))
     args = ap.parse_args(argv)
-    t0 = time.perf_counter()
+    t_all = time.perf_counter()
     cfg = load_config(str(ROOT / "config" / "config.yaml"))
-    design = cs.manip_mu_design(cfg, d_order=args.d_order, max_iter=args.max_iter,
-                                true_structure=not args.no_true_structure)
-    extra = {"d_order": args.d_order, "timings": {}}
-    omega = design["omega"]
-    info = design["info"]
-    if not args.no_worst_case:
+    lines = ["# μ-synthesis of the manipulator (thesis 5.4.2): `benchmarks/bench_manip_mu.py`\n",
+             f"Command: `bench_manip_mu.py {' '.join(argv if argv is not None else sys.argv[1:])}`\n"]
+    for d_order in args.d_orders:
+        t0 = time.perf_counter()
+        design = cs.manip_mu_design(cfg, d_order=d_order, max_iter=args.max_iter,
+                                    true_structure=not args.no_true_structure)
+        extra = {"d_order": d_order, "timings": {}}
+        omega = design["omega"]
+        info = design["info"]
+        if not args.no_worst_case:
+            t1 = time.perf_counter()
+            try:
+                extra["wc"] = worst_case_gain(design["closed_loop"], info["uncertainty_thesis"],
+                                              THESIS["wc_alpha"], omega)
+            except Exception as exc:  # report, do not hide
+                print(f"worst-case gain failed: {type(exc).__name__}: {exc}", file=sys.stderr)
+            extra["timings"]["worst_case_gain"] = time.perf_counter() - t1
         t1 = time.perf_counter()
-        try:
-            extra["wc"] = worst_case_gain(design["closed_loop"], info["uncertainty_thesis"], THESIS["wc_alpha"],
-                                          omega)
-        except Exception as exc:  # report, do not hide
-            print(f"worst-case gain failed: {type(exc).__name__}: {exc}", file=sys.stderr)
-        extra["timings"]["worst_case_gain"] = time.perf_counter() - t1
-    t1 = time.perf_counter()
-    q2_deg = np.arange(0.0, 360.0, 30.0)
-    extra["q2_rows"] = cs.manip_mu_fixed_q2_analysis(design["closed_loop"], np.deg2rad(q2_deg), omega,
-                                                     worst_case=not args.no_worst_case)
-    extra["timings"]["per_q2_analysis"] = time.perf_counter() - t1
-    extra["timings"]["benchmark_total"] = time.perf_counter() - t0
-    lines = ["# μ-synthesis of the manipulator (thesis 5.4.2): `benchmarks/bench_manip_mu.py`\n"]
-    report(design, extra, lines)
+        q2_deg = np.arange(0.0, 360.0, 30.0)
+        extra["q2_rows"] = cs.manip_mu_fixed_q2_analysis(design["closed_loop"], np.deg2rad(q2_deg), omega,
+                                                         worst_case=not args.no_worst_case)
+        extra["timings"]["per_q2_analysis"] = time.perf_counter() - t1
+        extra["timings"]["design_and_analysis_total"] = time.perf_counter() - t0
+        lines.append(f"# D-scale order {d_order} (full-order controller of the scaled plant: "
+                     f"{12 + 12 * d_order} states)\n")
+        report(design, extra, lines)
+        print(f"d_order {d_order} done in {time.perf_counter() - t0:.1f} s", file=sys.stderr, flush=True)
+    for d_order in args.reproducer:
+        rep = kstep_reproducer(cfg, d_order, cs.MANIP_MU_OMEGA)
+        lines.append(f"# Reproducer: iteration-2 K-step, D order {d_order} ({rep['states']} states)\n")
+        lines.append(f"- D-scale data range {rep['dmag_range'][0]:.3g} … {rep['dmag_range'][1]:.3g}; fitted "
+                     f"pole/zero magnitudes {rep['root_range'][0]:.3g} … {rep['root_range'][1]:.3g} rad/s")
+        lines.append(f"- iteration-1 controller on the scaled plant: ‖D_L F_l(P, K1) D_R⁻¹‖∞ = "
+                     f"{rep['K1_scaled_norm']:.4g} (so the LMIs are feasible above this level)")
+        lines.append(f"- `hinfsyn_lmi(Ps, 2, 2)` after {rep['time']:.1f} s: {rep['outcome']}\n")
+    lines.append(f"Total benchmark time: {time.perf_counter() - t_all:.1f} s\n")
     text = "\n".join(lines)
     print(text)
     Path(args.output).write_text(text + "\n")

@@ -100,3 +100,21 @@ def test_missing_weight_raises(setup):
     man, w, P, info = setup
     with pytest.raises(ConfigError, match="Wu"):
         manipulator_mu_plant(man.params, {"W1": w["W1"], "W2": w["W2"]})
+
+
+def test_second_order_dscales_give_the_thesis_controller_order(setup):
+    """12 plant/weight states + 2 (D order) x 4 (channels per block) x 3 (fitted blocks) = 36 (5.4.2)."""
+    import control
+    from lmicontrol.synthesis.dk_iteration import scale_plant
+    man, w, P, info = setup
+    d = control.tf([1.0, 3.0, 2.0], [1.0, 0.5, 0.06])            # (s+1)(s+2) / ((s+0.2)(s+0.3))
+    Ps = scale_plant(P, info["rp_thesis"], [d, d, d, None], info["nmeas"], info["ncon"])
+    assert Ps.nstates == 36
+    # and it is D_L P D_R^-1 with D = diag(d I6, I4 | I2) on the outputs, diag(d^-1 I6, I2 | I2) on the inputs
+    s0 = 1j * 0.7
+    dv = complex(d(s0))
+    Fs = frequency_response_matrices(Ps, [0.7])[0]
+    F = frequency_response_matrices(P, [0.7])[0]
+    DL = np.diag([dv] * 6 + [1.0] * 6)
+    DRinv = np.diag([1 / dv] * 6 + [1.0] * 4)
+    assert np.allclose(Fs, DL @ F @ DRinv, rtol=1e-9, atol=1e-9)
