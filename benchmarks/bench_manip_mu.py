@@ -44,16 +44,18 @@ def report(design, extra, lines):
     out.append(f"Machine: {platform.processor() or platform.machine()}, Python {platform.python_version()}; "
                "OpenBLAS/OMP 1 thread.\n")
     out.append("## D-K iteration (thesis structure: 3 full complex 2x2 blocks + 2x4 performance block)\n")
+    out.append(f"Plant: Wu {extra.get('uncertainty_weight')}; D-scale data clip {extra.get('dscale_range')}.\n")
     out.append(f"Grid: {design['omega'].size} points, {design['omega'][0]:.3g}–{design['omega'][-1]:.3g} rad/s; "
                f"D order {extra['d_order']}; termination: {dk.termination}; best iteration {dk.best_iteration}.\n")
     out.append("| it | plant states | K order | D orders | γ (K-step, certified) | verified ‖·‖∞ | "
-               "μ peak upper | μ peak lower | at ω (rad/s) | K-step (s) | iteration (s) |")
-    out.append("|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|")
+               "μ peak upper | μ peak lower | at ω (rad/s) | K-step (s) | iteration (s) | solver failed / steps |")
+    out.append("|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|")
     for h in dk.history:
         hi = h.hinf_info
         out.append(f"| {h.iteration} | {h.plant_order} | {h.controller_order} | {h.d_orders} | {h.gamma:.4g} | "
                    f"{_fmt(hi.get('verified_norm'))} | {h.mu_peak_upper:.4f} | {h.mu_peak_lower:.4f} | "
-                   f"{h.mu_peak_frequency:.3g} | {_fmt(hi.get('time_total'), 3)} | {h.time:.1f} |")
+                   f"{h.mu_peak_frequency:.3g} | {_fmt(hi.get('time_total'), 3)} | {h.time:.1f} | "
+                   f"{hi.get('n_solver_failed', '—')}/{hi.get('n_solver_steps', '—')} |")
     out.append("")
     rs_t, rp_t, rs_r, rp_r = design["rs_thesis"], design["rp_thesis"], design["rs_true"], design["rp_true"]
     out.append("## Final controller\n")
@@ -126,7 +128,7 @@ def kstep_reproducer(cfg, d_order, omega):
     dmag = mu.dscale_magnitudes()
     fits = [fit_dscale(omega, dmag[:, i], d_order, weight=mu.upper) for i in range(3)] + [None]
     Ps = scale_plant(P, blocks, fits, 2, 2)
-    achieved = float(hinf_norm(closed_loop(Ps, K1, 2, 2)))
+    achieved = float(hinf_norm(closed_loop(Ps, K1, 2, 2))[0])
     roots = [np.concatenate([np.roots(f.tf.num[0][0]), np.roots(f.tf.den[0][0])]) for f in fits[:3]]
     t0 = time.perf_counter()
     try:
@@ -147,6 +149,10 @@ def main(argv=None):
     ap.add_argument("--d-orders", type=int, nargs="+", default=[2, 0],
                     help="D-scale orders to run (2 gives the thesis's 36-state controller)")
     ap.add_argument("--no-true-structure", action="store_true")
+    ap.add_argument("--uncertainty-weight", default="before_delta", choices=["before_delta", "after_delta"])
+    ap.add_argument("--dscale-range", type=float, nargs=2, default=[1e-2, 1e2],
+                    help="clip of the D-scale data before the fit")
+    ap.add_argument("--no-clip", action="store_true", help="plain dk_iteration (no D-scale clip)")
     ap.add_argument("--no-worst-case", action="store_true")
     ap.add_argument("--reproducer", type=int, nargs="*", default=[],
                     help="D orders for which the iteration-2 K-step is rerun standalone")
@@ -159,8 +165,11 @@ def main(argv=None):
     for d_order in args.d_orders:
         t0 = time.perf_counter()
         design = cs.manip_mu_design(cfg, d_order=d_order, max_iter=args.max_iter,
-                                    true_structure=not args.no_true_structure)
-        extra = {"d_order": d_order, "timings": {}}
+                                    true_structure=not args.no_true_structure,
+                                    uncertainty_weight=args.uncertainty_weight,
+                                    dscale_range=None if args.no_clip else tuple(args.dscale_range))
+        extra = {"d_order": d_order, "timings": {}, "uncertainty_weight": args.uncertainty_weight,
+                 "dscale_range": None if args.no_clip else tuple(args.dscale_range)}
         omega = design["omega"]
         info = design["info"]
         if not args.no_worst_case:
@@ -181,6 +190,7 @@ def main(argv=None):
                      f"{12 + 12 * d_order} states)\n")
         report(design, extra, lines)
         print(f"d_order {d_order} done in {time.perf_counter() - t0:.1f} s", file=sys.stderr, flush=True)
+        Path(args.output).write_text("\n".join(lines) + "\n")      # partial results survive a later failure
     for d_order in args.reproducer:
         rep = kstep_reproducer(cfg, d_order, cs.MANIP_MU_OMEGA)
         lines.append(f"# Reproducer: iteration-2 K-step, D order {d_order} ({rep['states']} states)\n")

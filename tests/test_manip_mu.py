@@ -64,8 +64,10 @@ def test_nominal_closure_reproduces_linearization(setup, q2_deg):
     assert np.max(np.abs(F[:, 2:4, 2:4] - W2 * I2)) < 1e-10                          # W2 u
 
 
-def test_constant_Delta_is_input_multiplicative(setup):
-    man, w, P, info = setup
+@pytest.mark.parametrize("position", ["after_delta", "before_delta"])
+def test_constant_Delta_is_input_multiplicative(setup, position):
+    man, w, _, info = setup
+    P, _ = manipulator_mu_plant(man.params, w, uncertainty_weight=position)
     rng = np.random.default_rng(7)
     Delta = rng.uniform(-1.0, 1.0, (2, 2))
     q2 = np.deg2rad(30.0)
@@ -96,10 +98,30 @@ def test_delta_loop_determinant_is_inertia_determinant(setup):
     assert lhs == pytest.approx(np.linalg.det(man.inertia_matrix(q2)) / np.linalg.det(H0), rel=1e-10)
 
 
+def test_weight_position_is_a_dscaling_of_the_Delta_block(setup):
+    """Moving the scalar Wu across the full Delta block scales its row/column by Wu: same mu."""
+    man, w, P, info = setup
+    Pb, _ = manipulator_mu_plant(man.params, w, uncertainty_weight="before_delta")
+    F = frequency_response_matrices(P, OMEGA)
+    Fb = frequency_response_matrices(Pb, OMEGA)
+    Wu = w["Wu"](1j * OMEGA)
+    for k in range(OMEGA.size):
+        L = np.diag([1.0] * 4 + [Wu[k]] * 2 + [1.0] * 6)
+        R = np.diag([1.0] * 4 + [1 / Wu[k]] * 2 + [1.0] * 4)
+        assert np.allclose(Fb[k], L @ F[k] @ R, rtol=1e-8, atol=1e-8 * np.abs(F[k]).max())
+    # the unscaled feedthrough z_delta <- w_Delta: Wu(inf) H0^-1 after Delta, H0^-1 before it
+    a1, a2, a3, a4 = man.params.inertia_constants
+    H0inv = np.linalg.inv([[a1, a2], [a2, a2]])
+    assert np.allclose(np.asarray(P.D)[0:2, 4:6], 100.0 * H0inv)
+    assert np.allclose(np.asarray(Pb.D)[0:2, 4:6], H0inv)
+
+
 def test_missing_weight_raises(setup):
     man, w, P, info = setup
     with pytest.raises(ConfigError, match="Wu"):
         manipulator_mu_plant(man.params, {"W1": w["W1"], "W2": w["W2"]})
+    with pytest.raises(ConfigError, match="uncertainty_weight"):
+        manipulator_mu_plant(man.params, w, uncertainty_weight="left")
 
 
 def test_second_order_dscales_give_the_thesis_controller_order(setup):

@@ -211,7 +211,7 @@ def _weight_blocks(weight: Weight, size: int):
     return _block_diag_weight(weight, size)
 
 
-def manipulator_mu_plant(params, weights: dict):
+def manipulator_mu_plant(params, weights: dict, *, uncertainty_weight: str = "after_delta"):
     """Generalized plant of Figure 5.12 for the mu-synthesis of section 5.4.2.
 
     Linearized manipulator ``H(q2) q'' = u~`` (5.3.3)-(5.3.4) with the
@@ -241,6 +241,14 @@ def manipulator_mu_plant(params, weights: dict):
         ``{"W1": Weight, "W2": Weight, "Wu": Weight}`` -- the weights themselves
         (not their inverses), e.g. ``case_studies.design_weights(cfg, "manip_mu")``.
         All must be proper.
+    uncertainty_weight : {"after_delta", "before_delta"}
+        Where the scalar ``Wu`` sits in ``u~ = (I + Wu Delta) u``: after ``Delta``
+        (``z_Delta = u``, ``u~ = u + Wu w_Delta``, the drawing of Figure 3.9; default) or
+        before it (``z_Delta = Wu u``, ``u~ = u + w_Delta``).  Both give the same perturbed
+        plants and the same mu (moving a scalar weight across a full block is a
+        D-scaling), but not the same *unscaled* H-infinity problem: after ``Delta``
+        the feedthrough ``z_delta <- w_Delta`` is ``Wu(inf) H0^-1`` (norm 227 with the
+        (5.4.5) weights), which no controller changes.
 
     Returns
     -------
@@ -273,6 +281,10 @@ def manipulator_mu_plant(params, weights: dict):
     H0 = np.array([[a1, a2], [a2, a2]])
     M = np.array([[2.0, 1.0], [1.0, 0.0]])
     H0inv = np.linalg.inv(H0)
+    if uncertainty_weight not in ("after_delta", "before_delta"):
+        raise ConfigError("manipulator_mu_plant: uncertainty_weight must be 'after_delta' or 'before_delta', "
+                          f"got {uncertainty_weight!r}")
+    after = uncertainty_weight == "after_delta"
     A1, B1, C1, D1 = _weight_blocks(weights["W1"], 2)
     A2, B2, C2, D2 = _weight_blocks(weights["W2"], 2)
     Au, Bu, Cu, Du = _weight_blocks(weights["Wu"], 2)
@@ -282,13 +294,17 @@ def manipulator_mu_plant(params, weights: dict):
     # input columns
     c_d1, c_d2, c_D, c_r, c_u = (slice(0, 2), slice(2, 4), slice(4, 6), slice(6, 8), slice(8, 10))
     # acceleration q'' = H0^-1 (u + Cu x_Wu + Du w_Delta - a3 M w_d1 - a4 M w_d2)  as (C_acc, D_acc)
+    # (or with Wu before Delta: q'' = H0^-1 (u + w_Delta - a3 M w_d1 - a4 M w_d2))
     C_acc = np.zeros((2, n))
-    C_acc[:, iu] = H0inv @ Cu
     D_acc = np.zeros((2, 10))
     D_acc[:, c_d1] = -a3 * H0inv @ M
     D_acc[:, c_d2] = -a4 * H0inv @ M
-    D_acc[:, c_D] = H0inv @ Du
     D_acc[:, c_u] = H0inv
+    if after:
+        C_acc[:, iu] = H0inv @ Cu
+        D_acc[:, c_D] = H0inv @ Du
+    else:
+        D_acc[:, c_D] = H0inv
 
     A = np.zeros((n, n))
     B = np.zeros((n, 10))
@@ -300,14 +316,18 @@ def manipulator_mu_plant(params, weights: dict):
     B[i1, c_r] = B1
     A[i2, i2] = A2                                  # W2 driven by u
     B[i2, c_u] = B2
-    A[iu, iu] = Au                                  # Wu driven by w_Delta (Figure 3.9)
-    B[iu, c_D] = Bu
+    A[iu, iu] = Au                                  # Wu driven by w_Delta (Figure 3.9) or by u
+    B[iu, c_D if after else c_u] = Bu
 
     C = np.zeros((12, n))
     D = np.zeros((12, 10))
     C[0:2], D[0:2] = C_acc, D_acc                   # z_delta1 = q''
     C[2:4], D[2:4] = C_acc, D_acc                   # z_delta2 = q''
-    D[4:6, c_u] = np.eye(2)                         # z_Delta = u
+    if after:
+        D[4:6, c_u] = np.eye(2)                     # z_Delta = u
+    else:
+        C[4:6, iu] = Cu                             # z_Delta = Wu u
+        D[4:6, c_u] = Du
     C[6:8, i1] = C1                                 # W1 e
     C[6:8, 0:2] = -D1
     D[6:8, c_r] = D1
