@@ -25,9 +25,9 @@ figures:
   fig5_21: {number: '5.21', kind: diagram, status: implemented, caption: 'Pre-filtering of control signal'}
   fig5_22: {number: '5.22', kind: diagram, status: implemented, caption: 'Control structure for gain-scheduled controller design'}
   fig5_23: {number: '5.23', kind: diagram, status: implemented, caption: 'Augmented plant interconnection'}
-  fig5_24: {number: '5.24', kind: computed, status: planned, caption: 'Variation of parameters used for simulation'}
-  fig5_25: {number: '5.25', kind: computed, status: planned, caption: 'Step Response of the system with the gain-scheduled controller to a small signal of (0.01,0.01)'}
-  fig5_26: {number: '5.26', kind: computed, status: planned, caption: 'Nonlinear simulation with gain-scheduled controller'}
+  fig5_24: {number: '5.24', kind: computed, status: implemented, caption: 'Variation of parameters used for simulation'}
+  fig5_25: {number: '5.25', kind: computed, status: implemented, caption: 'Step Response of the system with the gain-scheduled controller to a small signal of (0.01,0.01)'}
+  fig5_26: {number: '5.26', kind: computed, status: implemented, caption: 'Nonlinear simulation with gain-scheduled controller'}
   fig5_27: {number: '5.27', kind: computed, status: planned, caption: 'Comparison of different controllers : \mathcal{H}_∞ (dashed), Robust (dotted), LPV (solid)'}
   fig5_28: {number: '5.28', kind: computed, status: planned, caption: 'Response of nonlinear system with 36 th order controller'}
   fig5_29: {number: '5.29', kind: computed, status: planned, caption: 'Response of nonlinear system with 15 th order controller'}

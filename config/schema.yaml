@@ -117,6 +117,39 @@ properties:
         additionalProperties: {$ref: "#/$defs/interval"}
   designs:
     type: object
+    properties:
+      manip_lpv:
+        type: object
+        required: [weights, synthesis, lpv_step, nonlinear]
+        properties:
+          weights: {$ref: "#/$defs/weights"}
+          synthesis:
+            type: object
+            properties:
+              n_verify: {type: integer, minimum: 0}
+            additionalProperties: false
+          lpv_step:
+            type: object
+            required: [step_amplitude, t_final, dt, method]
+            properties:
+              step_amplitude: {$ref: "#/$defs/interval"}
+              t_final: {$ref: "#/$defs/positive"}
+              dt: {$ref: "#/$defs/positive"}
+              method: {enum: [trapezoidal, scipy]}
+              iteration: {enum: [fixed-point, newton]}
+            additionalProperties: false
+          nonlinear:
+            type: object
+            required: [initial_deg, target_deg, t_final, dt, method]
+            properties:
+              initial_deg: {$ref: "#/$defs/interval"}
+              target_deg: {$ref: "#/$defs/interval"}
+              t_final: {$ref: "#/$defs/positive"}
+              dt: {$ref: "#/$defs/positive"}
+              method: {enum: [trapezoidal, scipy]}
+              iteration: {enum: [fixed-point, newton]}
+            additionalProperties: false
+        additionalProperties: false
     additionalProperties:
       type: object
       properties:

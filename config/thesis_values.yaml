@@ -29,7 +29,10 @@ manip_mu:
                kind: value}
 manip_lpv:
   gamma: {value: 1.87, section: "5.4.3 (polytopic, 8 vertices, 12 states)", quantity: "manipulator polytopic γ",
-          kind: value, note: "assumptions 35"}
+          kind: value, summary: manip_lpv.gamma, note: "assumptions 35: the E(p) vertex cover"}
+  order: {value: 12, section: "5.4.3 ('8 vertex systems, each system having 12 states')",
+          quantity: "manipulator polytopic controller order", kind: value, summary: manip_lpv.order,
+          note: "rank(I - RS) = 10 at our γ"}
 rtac_hinf:
   gamma: {value: 0.735, section: "6.3", quantity: "RTAC H∞ γ", kind: value, summary: rtac_hinf.gamma}
   settling_time_s: {value: 2.0, section: "6.3, Figure 6.6", quantity: "RTAC impulse settling time", unit: s,

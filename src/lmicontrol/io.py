@@ -106,3 +106,30 @@ def read_statespace(path):
         meta = json.loads(str(data["metadata"])) if "metadata" in data else {}
         sys = control.ss(data["A"], data["B"], data["C"], data["D"])
     return sys, meta
+
+
+def write_affine_system(path, system, **metadata) -> None:
+    """Cache an :class:`~lmicontrol.lft.AffineParameterDependentSystem` (descriptor form) as ``.npz``.
+
+    Arrays ``system_matrix``, ``system_terms`` (stacked), ``descriptor``,
+    ``descriptor_terms`` (stacked); the box and ``n_states`` go into the JSON
+    ``metadata`` string with ``metadata`` given here (e.g. ``nmeas``, ``ncon``).
+    """
+    meta = dict(metadata, n_states=int(system.n_states), parameter_names=list(system.box.names),
+                parameter_lower=list(system.box.lower), parameter_upper=list(system.box.upper))
+    write_npz(path, system_matrix=system.system_matrix, system_terms=np.stack(system.system_terms),
+              descriptor=system.descriptor, descriptor_terms=np.stack(system.descriptor_terms),
+              metadata=np.array(json.dumps(_to_jsonable(meta), sort_keys=True)))
+
+
+def read_affine_system(path):
+    """Inverse of :func:`write_affine_system`: ``(AffineParameterDependentSystem, metadata dict)``."""
+    from .lft import AffineParameterDependentSystem, ParameterBox
+    with np.load(path, allow_pickle=False) as data:
+        meta = json.loads(str(data["metadata"]))
+        box = ParameterBox(meta["parameter_names"], meta["parameter_lower"], meta["parameter_upper"])
+        system = AffineParameterDependentSystem(
+            system_matrix=data["system_matrix"], system_terms=list(data["system_terms"]),
+            n_states=meta["n_states"], box=box, descriptor=data["descriptor"],
+            descriptor_terms=list(data["descriptor_terms"]))
+    return system, meta

@@ -34,3 +34,15 @@ def missile_trajectories(design: dict):
         return (piecewise_linear(t, t2["times"], t2["Z_alpha"]), piecewise_linear(t, t2["times"], t2["M_alpha"]))
 
     return {"trajectory_1": trajectory_1, "trajectory_2": trajectory_2}
+
+
+def manipulator_spiral(t, spiral: dict) -> np.ndarray:
+    """Scheduling parameters of Figure 5.24 (section 5.4.3), shape ``(len(t), 3)``.
+
+    ``p1 = a1 e^(-d t) cos(w t)``, ``p2 = a2 e^(-d t) sin(w t)``,
+    ``p3 = a3 e^(-d t) cos(w t)`` with ``spiral = {amplitudes: [a1, a2, a3],
+    decay: d, omega: w}`` (``manipulator/lpv/spiral`` of the config).
+    """
+    a, d, w = spiral["amplitudes"], spiral["decay"], spiral["omega"]
+    return np.stack([damped_spiral(t, 0.0, a[0], d, w, "cos"), damped_spiral(t, 0.0, a[1], d, w, "sin"),
+                     damped_spiral(t, 0.0, a[2], d, w, "cos")], axis=-1)

@@ -145,6 +145,100 @@ rule plot_fig5_11:
 
 
 # ---------------------------------------------------------------------------
+# 5.4.3 Polytopic gain-scheduled design (design id manip_lpv)
+# ---------------------------------------------------------------------------
+if "fig5_25" in IMPLEMENTED_FIGURES:
+    SUMMARY_SOURCES.update(
+        manip_lpv="results/manip_lpv/synthesis.json",
+        manip_lpv_step="results/manip_lpv/lpv_step_metrics.json",
+        manip_lpv_nonlinear="results/manip_lpv/nonlinear_metrics.json",
+    )
+
+
+rule manip_lpv_plant:
+    output:
+        plant="results/manip_lpv/plant.npz",
+    params:
+        config=config_sections("manipulator/parameters", "manipulator/lpv", "designs/manip_lpv/weights"),
+    log:
+        "logs/manip_lpv/plant.log",
+    conda:
+        "../envs/lmicontrol.yaml"
+    script:
+        "../scripts/manip_lpv_plant.py"
+
+
+rule manip_lpv_simulation:
+    input:
+        controller="results/manip_lpv/controller.npz",
+    output:
+        traces="results/manip_lpv/{run}.npz",
+        metrics="results/manip_lpv/{run}_metrics.json",
+    wildcard_constraints:
+        run="lpv_step|nonlinear",
+    params:
+        mode=lambda wildcards: wildcards.run,
+        settings=lambda wildcards: config["designs"]["manip_lpv"][wildcards.run],
+        config=config_sections("manipulator/parameters", "manipulator/lpv"),
+    log:
+        "logs/manip_lpv/{run}.log",
+    conda:
+        "../envs/lmicontrol.yaml"
+    script:
+        "../scripts/manip_lpv_simulation.py"
+
+
+rule plot_fig5_24:
+    output:
+        pdf="figures/fig5_24.pdf",
+        png="figures/fig5_24.png",
+    params:
+        config=config_sections("manipulator/lpv", "plots"),
+    log:
+        "logs/fig5_24.log",
+    conda:
+        "../envs/lmicontrol.yaml"
+    script:
+        "../scripts/fig5_24.py"
+
+
+rule plot_fig5_25:
+    input:
+        traces="results/manip_lpv/lpv_step.npz",
+    output:
+        pdf="figures/fig5_25.pdf",
+        png="figures/fig5_25.png",
+    params:
+        config=config_sections("plots"),
+        title="Gain-scheduled controller, LPV loop: step (0.01, 0.01) rad,\np(t) on the spiral of Figure 5.24",
+        log_time=False,
+    log:
+        "logs/fig5_25.log",
+    conda:
+        "../envs/lmicontrol.yaml"
+    script:
+        "../scripts/manip_lpv_figures.py"
+
+
+rule plot_fig5_26:
+    input:
+        traces="results/manip_lpv/nonlinear.npz",
+    output:
+        pdf="figures/fig5_26.pdf",
+        png="figures/fig5_26.png",
+    params:
+        config=config_sections("plots"),
+        title="Nonlinear simulation with the gain-scheduled controller:\n(0, 0) to (30, 60) deg",
+        log_time=False,
+    log:
+        "logs/fig5_26.log",
+    conda:
+        "../envs/lmicontrol.yaml"
+    script:
+        "../scripts/manip_lpv_figures.py"
+
+
+# ---------------------------------------------------------------------------
 # Block diagrams and sketches (figures of kind "diagram"), drawn by lmicontrol.diagrams
 # ---------------------------------------------------------------------------
 

@@ -88,3 +88,26 @@ rule lft_synthesis:
         "../envs/lmicontrol.yaml"
     script:
         "../scripts/lft_synthesis.py"
+
+
+# Polytopic gain-scheduled synthesis (section 4.2, hinfgs) for any design whose
+# descriptor LPV plant is cached as results/{design}/plant.npz.  Verified at the
+# vertices and at seeded random frozen points on the true descriptor plant.
+rule polytopic_synthesis:
+    input:
+        plant="results/{design}/plant.npz",
+    output:
+        controller="results/{design}/controller.npz",
+        mat="results/{design}/controller.mat",
+        metrics="results/{design}/synthesis.json",
+    wildcard_constraints:
+        design="manip_lpv",
+    params:
+        options=lambda wildcards: config["designs"][wildcards.design].get("synthesis", {}),
+        seed=config["numerics"]["random_seed"],
+    log:
+        "logs/{design}/polytopic_synthesis.log",
+    conda:
+        "../envs/lmicontrol.yaml"
+    script:
+        "../scripts/polytopic_synthesis.py"

@@ -157,6 +157,20 @@ class TwoLinkManipulator:
         return np.linalg.solve(E, A @ x + m["B"] @ np.asarray(u, float))
 
     @staticmethod
+    def prefiltered_lpv_vector_field(prefiltered: dict[str, np.ndarray], x, u, p) -> np.ndarray:
+        """``x_dot`` of the pre-filtered LPV model (5.4.20) at a given (exogenous) ``p``.
+
+        ``prefiltered`` is the output of :meth:`prefiltered_quasi_lpv`; the
+        state is ``[x, u_tilde]``.  With ``p`` a prescribed function of time this
+        is the linear parameter-varying system simulated by ``pdsimul``
+        (Figure 5.25); with ``p = scheduling_parameters(x)`` it is the exact
+        nonlinear model plus the filter.
+        """
+        E = prefiltered["E0"] + p[0] * prefiltered["Ep1"]
+        A = prefiltered["A0"] + p[1] * prefiltered["Ap2"] + p[2] * prefiltered["Ap3"]
+        return np.linalg.solve(E, A @ np.asarray(x, float) + prefiltered["B"] @ np.asarray(u, float))
+
+    @staticmethod
     def prefiltered_quasi_lpv(quasi_lpv: dict[str, np.ndarray], time_constant: float) -> dict[str, np.ndarray]:
         """Augment the quasi-LPV model with the control pre-filter 1/(1 + sT) of (5.4.18)-(5.4.20).
 

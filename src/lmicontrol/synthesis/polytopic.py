@@ -83,7 +83,7 @@ __all__ = [
     "PolytopicPlant", "PolytopicHinfResult", "DescriptorCoverReport",
     "parameter_box", "box_corners", "polytopic_coordinates", "polytopic_plant_from_affine",
     "polytopic_hinf", "descriptor_to_polytopic", "descriptor_closed_loop_vertices",
-    "manipulator_polytopic_problem",
+    "manipulator_polytopic_problem", "polytopic_controller_matrices",
 ]
 
 
@@ -805,6 +805,31 @@ def _verify_points(plant, Ks, gamma_1, points, point_weights, frozen_plant, rtol
 
 
 # --------------------------------------------------------------------------- descriptor plants
+
+
+def polytopic_controller_matrices(vertex_A, vertex_B, vertex_C, vertex_D, box, *, clip: bool = True):
+    """``matrices(p) -> (A_K, B_K, C_K, D_K)`` of the scheduled controller ``K(p) = sum alpha_i(p) K_i``.
+
+    For simulations (:class:`lmicontrol.simulation.ScheduledController`) from
+    cached vertex realizations (arrays stacked along the first axis, in the
+    order of :func:`box_corners`).  With ``clip`` a parameter outside the box is
+    projected onto it (the scheduled controller is defined on the box only);
+    the caller reports such excursions.  ``clip=False`` raises instead.
+    """
+    A, B, C, D = (np.asarray(M, float) for M in (vertex_A, vertex_B, vertex_C, vertex_D))
+    box = parameter_box(box)
+    if not (A.shape[0] == B.shape[0] == C.shape[0] == D.shape[0] == 2 ** box.n_parameters):
+        raise ConfigError(f"polytopic_controller_matrices: need 2^{box.n_parameters} vertex realizations, "
+                          f"got {A.shape[0]}, {B.shape[0]}, {C.shape[0]}, {D.shape[0]}")
+    lo, hi = np.asarray(box.lower, float), np.asarray(box.upper, float)
+
+    def matrices(p):
+        p = np.asarray(p, float)
+        alpha = polytopic_coordinates(np.clip(p, lo, hi) if clip else p, box)
+        return tuple(np.tensordot(alpha, M, axes=1) for M in (A, B, C, D))
+    return matrices
+
+
 @dataclass
 class DescriptorCoverReport:
     """What :func:`descriptor_to_polytopic` checked.

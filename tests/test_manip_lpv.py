@@ -1,0 +1,77 @@
+"""Pieces of the polytopic gain-scheduled manipulator pipeline (section 5.4.3, Figures 5.24-5.26)."""
+import numpy as np
+import pytest
+
+from lmicontrol.case_studies import manip_lpv_problem, manipulator
+from lmicontrol.errors import ConfigError
+from lmicontrol.io import read_affine_system, write_affine_system
+from lmicontrol.models.manipulator import TwoLinkManipulator
+from lmicontrol.synthesis.polytopic import (box_corners, manipulator_polytopic_problem, parameter_box,
+                                            polytopic_controller_matrices)
+from lmicontrol.trajectories import manipulator_spiral
+
+
+def test_config_problem_is_the_thesis_problem(config):
+    """The config (Table 5.2, T, weights of 5.4.3) builds the same plant as the thesis defaults."""
+    system, nmeas, ncon = manip_lpv_problem(config)
+    reference, nmeas_ref, ncon_ref = manipulator_polytopic_problem()
+    assert (nmeas, ncon) == (nmeas_ref, ncon_ref) == (2, 2)
+    np.testing.assert_allclose(system.system_matrix, reference.system_matrix, rtol=1e-12, atol=1e-9)
+    for mine, ref in zip(system.system_terms + system.descriptor_terms,
+                         reference.system_terms + reference.descriptor_terms):
+        np.testing.assert_allclose(mine, ref, rtol=1e-12, atol=1e-12)
+    assert system.n_states == 12 and box_corners(system.box).shape == (8, 3)
+
+
+def test_affine_system_cache_round_trip(config, tmp_path):
+    system, nmeas, ncon = manip_lpv_problem(config)
+    write_affine_system(tmp_path / "plant.npz", system, nmeas=nmeas, ncon=ncon)
+    back, meta = read_affine_system(tmp_path / "plant.npz")
+    p = np.array([0.3, -2.0, 5.0])
+    for a, b in zip(system.matrices(p), back.matrices(p)):
+        np.testing.assert_array_equal(a, b)
+    assert meta["nmeas"] == 2 and back.box == system.box
+
+
+def test_scheduled_controller_interpolates_vertices_and_clips():
+    rng = np.random.default_rng(3)
+    box = parameter_box([(-1.0, 1.0), (0.0, 4.0)])
+    A, B, C, D = (rng.standard_normal((4, 3, 3)), rng.standard_normal((4, 3, 2)),
+                  rng.standard_normal((4, 1, 3)), rng.standard_normal((4, 1, 2)))
+    matrices = polytopic_controller_matrices(A, B, C, D, box)
+    for i, corner in enumerate(box_corners(box)):
+        for got, want in zip(matrices(corner), (A[i], B[i], C[i], D[i])):
+            np.testing.assert_allclose(got, want, atol=1e-12)
+    centre = matrices([0.0, 2.0])[0]
+    np.testing.assert_allclose(centre, A.mean(axis=0), atol=1e-12)
+    # affine in each parameter: halfway along the first edge is the mean of its two vertices
+    corners = box_corners(box)
+    edge = [i for i in range(4) if corners[i][1] == 0.0]
+    np.testing.assert_allclose(matrices([0.0, 0.0])[0], A[edge].mean(axis=0), atol=1e-12)
+    np.testing.assert_allclose(matrices([5.0, -3.0])[0], matrices([1.0, 0.0])[0], atol=1e-12)   # clipped
+    with pytest.raises(ConfigError):
+        polytopic_controller_matrices(A, B, C, D, box, clip=False)([5.0, -3.0])
+    with pytest.raises(ConfigError, match="2\\^2 vertex"):
+        polytopic_controller_matrices(A[:3], B[:3], C[:3], D[:3], box)
+
+
+def test_spiral_of_figure_5_24(config):
+    spiral = config["manipulator"]["lpv"]["spiral"]
+    t = np.array([0.0, np.pi / 200, 0.1])
+    p = manipulator_spiral(t, spiral)
+    np.testing.assert_allclose(p[0], [1.2, 0.0, 6.0])
+    np.testing.assert_allclose(p[1], [0.0, 6.0 * np.exp(-10 * np.pi / 200), 0.0], atol=1e-12)
+    np.testing.assert_allclose(p[2], np.exp(-1.0) * np.array([1.2 * np.cos(10), 6 * np.sin(10), 6 * np.cos(10)]))
+
+
+def test_prefiltered_lpv_field_matches_the_nonlinear_model(config):
+    """With p = p(x) the pre-filtered LPV model is the exact nonlinear manipulator plus the filter (5.4.20)."""
+    robot = manipulator(config)
+    T = config["manipulator"]["lpv"]["prefilter_time_constant"]
+    pf = TwoLinkManipulator.prefiltered_quasi_lpv(robot.quasi_lpv_matrices(), T)
+    rng = np.random.default_rng(7)
+    for _ in range(5):
+        x, u = rng.standard_normal(6), rng.standard_normal(2)
+        got = TwoLinkManipulator.prefiltered_lpv_vector_field(pf, x, u, robot.scheduling_parameters(x[:4]))
+        want = np.concatenate([robot.vector_field(x[:4], x[4:]), (u - x[4:]) / T])
+        np.testing.assert_allclose(got, want, rtol=1e-10, atol=1e-10)

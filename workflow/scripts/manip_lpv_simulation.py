@@ -1,0 +1,79 @@
+"""Simulations of the polytopic gain-scheduled manipulator loop (Figures 5.25 and 5.26).
+
+mode "lpv_step": the linear parameter-varying loop (5.4.20) with p(t) on the
+spiral of Figure 5.24 and a small step (pdsimul in the thesis); mode
+"nonlinear": the nonlinear manipulator plus the pre-filter, scheduled by the
+measured p(x) of section 5.4.3.  The controller is K(p) = sum alpha_i(p) K_i;
+p outside Table 5.2's box is projected onto it, and the excursion is reported.
+"""
+import json
+
+import numpy as np
+
+from lmicontrol.analysis.responses import settling_time
+from lmicontrol.case_studies import manipulator
+from lmicontrol.io import write_json, write_npz
+from lmicontrol.models.manipulator import TwoLinkManipulator
+from lmicontrol.pipeline import setup_script
+from lmicontrol.simulation import ScheduledController, simulate_closed_loop, tracking_error
+from lmicontrol.synthesis.polytopic import parameter_box, polytopic_controller_matrices
+from lmicontrol.trajectories import manipulator_spiral
+
+config = setup_script(snakemake)
+mode, settings = snakemake.params.mode, snakemake.params.settings
+lpv = config["manipulator"]["lpv"]
+robot = manipulator(config)
+T = lpv["prefilter_time_constant"]
+prefiltered = TwoLinkManipulator.prefiltered_quasi_lpv(robot.quasi_lpv_matrices(), T)
+with np.load(snakemake.input.controller) as data:
+    meta = json.loads(str(data["metadata"]))
+    box = parameter_box(list(zip(meta["parameter_lower"], meta["parameter_upper"])), meta["parameter_names"])
+    matrices = polytopic_controller_matrices(data["A"], data["B"], data["C"], data["D"], box)
+lo, hi = np.asarray(box.lower), np.asarray(box.upper)
+
+if mode == "lpv_step":
+    def schedule(t, x):
+        return manipulator_spiral(t, lpv["spiral"])
+
+    def plant(t, x, u):
+        return TwoLinkManipulator.prefiltered_lpv_vector_field(prefiltered, x, u, schedule(t, x))
+
+    q0 = np.zeros(2)
+    target = np.asarray(settings["step_amplitude"], float)
+else:
+    def schedule(t, x):
+        return robot.scheduling_parameters(x[:4])
+
+    def plant(t, x, u):
+        # nonlinear manipulator driven by the filtered torque u_tilde = x[4:]  (5.4.18)
+        return np.concatenate([robot.vector_field(x[:4], x[4:]), (np.asarray(u, float) - x[4:]) / T])
+
+    q0 = np.deg2rad(settings["initial_deg"])
+    target = np.deg2rad(settings["target_deg"])
+
+controller = ScheduledController(matrices, lambda t, x, y: schedule(t, x), name="polytopic K(p)")
+result = simulate_closed_loop(
+    plant, controller, x0=np.concatenate([q0, np.zeros(4)]), t_final=settings["t_final"],
+    output=lambda t, x: x[:2], controller_input=tracking_error(target), method=settings["method"],
+    dt=settings["dt"], iteration=settings.get("iteration", "fixed-point"),
+    record=lambda t, x, y: schedule(t, x),
+    admissible=lambda t, x, y: bool(np.all((schedule(t, x) >= lo) & (schedule(t, x) <= hi))))
+p = np.asarray(result.recorded)           # (3, len(t)), like result.y
+scale = 1.0 if mode == "lpv_step" else 180.0 / np.pi
+q = result.y * scale
+goal, start = target * scale, q0 * scale
+write_npz(snakemake.output.traces, t=result.t, q=q, u=result.u, p=p, x=result.x, target=goal, initial=start,
+          box_lower=lo, box_upper=hi, unit=np.array("rad" if mode == "lpv_step" else "deg"))
+outside = ~np.asarray(result.admissible, bool)
+write_json(snakemake.output.metrics, {
+    "final_error": (q[:, -1] - goal).tolist(),
+    "settling_time_s": [settling_time(result.t, q[i], goal[i]) for i in range(2)],
+    "overshoot_percent": [float(100 * np.max((q[i] - goal[i]) * np.sign(goal[i] - start[i]))
+                                / abs(goal[i] - start[i])) for i in range(2)],
+    "peak_torque": float(np.max(np.abs(result.u))),
+    "inside_design_box": bool(not outside.any()),
+    "time_outside_box_s": float(np.sum(outside) * (result.t[1] - result.t[0])) if outside.any() else 0.0,
+    "p_peak": np.max(np.abs(p), axis=1).tolist(),
+    "integrator": f"{settings['method']}/{settings.get('iteration', 'fixed-point')}",
+    "unit": "rad" if mode == "lpv_step" else "deg",
+})
