@@ -108,7 +108,7 @@ def report(design, extra, lines):
     return out
 
 
-def kstep_reproducer(cfg, d_order, omega):
+def kstep_reproducer(cfg, d_order, omega, uncertainty_weight="after_delta", dscale_range=None):
     """Reproducer of the failing K-step: iteration-2 scaled plant of the D-K iteration.
 
     The plain H-infinity controller ``K1`` of iteration 1 is a feasible (lower-order)
@@ -121,23 +121,28 @@ def kstep_reproducer(cfg, d_order, omega):
     from lmicontrol.errors import SynthesisError
     from lmicontrol.synthesis.dk_iteration import fit_dscale, scale_plant
     from lmicontrol.synthesis.hinf_lmi import hinfsyn_lmi
-    _, _, P, info = cs.manip_mu_problem(cfg)
+    _, _, P, info = cs.manip_mu_problem(cfg, uncertainty_weight)
     blocks = info["rp_thesis"]
     K1 = hinfsyn_lmi(P, 2, 2).controller
     mu = mu_frequency_response(closed_loop(P, K1, 2, 2), omega, blocks)
     dmag = mu.dscale_magnitudes()
-    fits = [fit_dscale(omega, dmag[:, i], d_order, weight=mu.upper) for i in range(3)] + [None]
+    dmag_fit = dmag if dscale_range is None else np.clip(dmag, *dscale_range)
+    fits = [fit_dscale(omega, dmag_fit[:, i], d_order, weight=mu.upper) for i in range(3)] + [None]
     Ps = scale_plant(P, blocks, fits, 2, 2)
     achieved = float(hinf_norm(closed_loop(Ps, K1, 2, 2))[0])
     roots = [np.concatenate([np.roots(f.tf.num[0][0]), np.roots(f.tf.den[0][0])]) for f in fits[:3]]
     t0 = time.perf_counter()
     try:
         res = hinfsyn_lmi(Ps, 2, 2)
-        outcome = (f"succeeded: gamma = {res.gamma:.4g}, verified {res.verified_norm:.4g}, "
-                   f"{len(res.info['solver_steps'])} solver steps")
+        steps = res.info["solver_steps"]
+        failed = sum(1 for st in steps if st.get("status") == "solver failed")
+        outcome = (f"returned: certified gamma = {res.gamma:.4g}, verified norm {res.verified_norm:.4g}; "
+                   f"{failed} of {len(steps)} solver steps 'solver failed': "
+                   + ", ".join(f"{st['step']}: {st['status']}" for st in steps))
     except SynthesisError as exc:
         outcome = f"{type(exc).__name__}: {exc}"
-    return {"d_order": d_order, "states": Ps.nstates, "K1_scaled_norm": achieved, "outcome": outcome,
+    return {"d_order": d_order, "states": Ps.nstates, "uncertainty_weight": uncertainty_weight,
+            "dscale_range": dscale_range, "K1_scaled_norm": achieved, "outcome": outcome,
             "time": time.perf_counter() - t0,
             "root_range": (float(min(np.abs(r).min() for r in roots)), float(max(np.abs(r).max() for r in roots))),
             "dmag_range": (float(np.nanmin(dmag[:, :3])), float(np.nanmax(dmag[:, :3])))}
@@ -145,8 +150,8 @@ def kstep_reproducer(cfg, d_order, omega):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--max-iter", type=int, default=6)
-    ap.add_argument("--d-orders", type=int, nargs="+", default=[2, 0],
+    ap.add_argument("--max-iter", type=int, default=4)
+    ap.add_argument("--d-orders", type=int, nargs="*", default=[1],
                     help="D-scale orders to run (2 gives the thesis's 36-state controller)")
     ap.add_argument("--no-true-structure", action="store_true")
     ap.add_argument("--uncertainty-weight", default="before_delta", choices=["before_delta", "after_delta"])
@@ -156,6 +161,8 @@ def main(argv=None):
     ap.add_argument("--no-worst-case", action="store_true")
     ap.add_argument("--reproducer", type=int, nargs="*", default=[],
                     help="D orders for which the iteration-2 K-step is rerun standalone")
+    ap.add_argument("--reproducer-clip", action="store_true",
+                    help="reproducer with the plant/clip options above instead of after_delta, no clip")
     ap.add_argument("--output", default=str(ROOT / "benchmarks" / "mu_design_results.md"))
     args = ap.parse_args(argv)
     t_all = time.perf_counter()
@@ -192,8 +199,13 @@ def main(argv=None):
         print(f"d_order {d_order} done in {time.perf_counter() - t0:.1f} s", file=sys.stderr, flush=True)
         Path(args.output).write_text("\n".join(lines) + "\n")      # partial results survive a later failure
     for d_order in args.reproducer:
-        rep = kstep_reproducer(cfg, d_order, cs.MANIP_MU_OMEGA)
-        lines.append(f"# Reproducer: iteration-2 K-step, D order {d_order} ({rep['states']} states)\n")
+        if args.reproducer_clip:
+            rep = kstep_reproducer(cfg, d_order, cs.MANIP_MU_OMEGA, args.uncertainty_weight,
+                                   None if args.no_clip else tuple(args.dscale_range))
+        else:
+            rep = kstep_reproducer(cfg, d_order, cs.MANIP_MU_OMEGA)
+        lines.append(f"# Reproducer: iteration-2 K-step, D order {d_order} ({rep['states']} states), "
+                     f"Wu {rep['uncertainty_weight']}, D data clip {rep['dscale_range']}\n")
         lines.append(f"- D-scale data range {rep['dmag_range'][0]:.3g} … {rep['dmag_range'][1]:.3g}; fitted "
                      f"pole/zero magnitudes {rep['root_range'][0]:.3g} … {rep['root_range'][1]:.3g} rad/s")
         lines.append(f"- iteration-1 controller on the scaled plant: ‖D_L F_l(P, K1) D_R⁻¹‖∞ = "

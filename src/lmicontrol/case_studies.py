@@ -211,7 +211,7 @@ def _manip_dk_iteration(P, blocks, nmeas, ncon, omega, d_order, max_iter, rtol, 
                                        dscale_range=dscale_range))
 
 
-def manip_mu_design(config: dict, *, omega=None, d_order: int = 2, max_iter: int = 6, rtol: float = 0.01,
+def manip_mu_design(config: dict, *, omega=None, d_order: int = 2, max_iter: int = 4, rtol: float = 0.01,
                     hinf_options: dict | None = None, true_structure: bool = True,
                     uncertainty_weight: str = "before_delta", dscale_range=(1e-2, 1e2)):
     """mu-synthesis of section 5.4.2 by D-K iteration (thesis 3.6.1) on the plant of Figure 5.12.
@@ -231,7 +231,11 @@ def manip_mu_design(config: dict, *, omega=None, d_order: int = 2, max_iter: int
         Frequency grid of the mu analysis and of the D fit (default
         :data:`MANIP_MU_OMEGA`).
     d_order : int
-        Order of every fitted D-scale.
+        Order of every fitted D-scale (default 2: the thesis's 36-state controller).
+        Cost of one K-step of ``hinfsyn_lmi`` on this plant (2-core machine): about
+        10 s on the 12-state unscaled plant, 100-180 s on the 24-state plant of
+        ``d_order = 1``, and about 30 s *per Clarabel solve* (20-40 solves per
+        K-step) on the 36-state plant of ``d_order = 2`` (benchmarks/mu_design_results.md).
     max_iter, rtol : int, float
         Passed to :func:`~lmicontrol.synthesis.dk_iteration.dk_iteration`.
     hinf_options : dict, optional
