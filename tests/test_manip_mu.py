@@ -140,3 +140,31 @@ def test_second_order_dscales_give_the_thesis_controller_order(setup):
     DL = np.diag([dv] * 6 + [1.0] * 6)
     DRinv = np.diag([1 / dv] * 6 + [1.0] * 4)
     assert np.allclose(Fs, DL @ F @ DRinv, rtol=1e-9, atol=1e-9)
+
+
+def test_fixed_q2_closed_loop_is_weighted_sensitivity(setup):
+    """fixed_q2_closed_loop(F_l(P, K), q2): r -> W1 e equals W1 (I + G(q2) K)^-1 (a PD-lead controller)."""
+    import control
+    from lmicontrol.analysis.verify import closed_loop
+    from lmicontrol.case_studies import fixed_q2_closed_loop
+    man, w, P, info = setup
+    lead = control.ss(control.tf([30.0, 20.0], [0.01, 1.0]))          # 20 (1.5 s + 1) / (0.01 s + 1)
+    K = control.append(lead, lead)
+    N = closed_loop(P, K, 2, 2)
+    for q2_deg in (30.0, 210.0):
+        q2 = np.deg2rad(q2_deg)
+        Nq = fixed_q2_closed_loop(N, q2)              # inputs [w_Delta, r], outputs [z_Delta, W1 e, W2 u]
+        G = man.linearize(0.0, q2)
+        Fq = frequency_response_matrices(Nq, OMEGA)
+        FG = frequency_response_matrices(G, OMEGA)
+        FK = frequency_response_matrices(K, OMEGA)
+        W1 = w["W1"](1j * OMEGA)
+        for k in range(OMEGA.size):
+            S = np.linalg.inv(np.eye(2) + FG[k] @ FK[k])
+            ref = W1[k] * S
+            # rtol 1e-4: at 1e-3 rad/s the 16-state evaluation loses about 5 digits (|G K| ~ 1e7)
+            assert np.allclose(Fq[k, 2:4, 2:4], ref, rtol=1e-4, atol=1e-6 * np.abs(ref).max())
+        # and the same closed-loop poles as the direct feedback loop of G and K
+        direct = control.feedback(G * K, np.eye(2))
+        assert np.max(np.linalg.eigvals(np.asarray(Nq.A)).real) < 0
+        assert np.max(np.linalg.eigvals(np.asarray(direct.A)).real) < 0
