@@ -89,8 +89,7 @@ designs:
       dt: 1.0e-3
       method: trapezoidal
       iteration: newton
-  manip_mu:                # section 5.4.2, (5.4.5)
-    q2_deg: 180.0
+  manip_mu:                # section 5.4.2, (5.4.5); nominal plant at delta = 0 (assumption 39)
     weights:
       W1: {given: inverse, gain: 4.0, zeros: [-0.003, -0.003], poles: [-0.6, -0.6]}
       W2: {given: inverse, gain: 100.0, zeros: [], poles: []}

@@ -485,14 +485,16 @@ def fig5_3_lft() -> plt.Figure:
     return d.fig
 
 
-def fig5_12_mu_synthesis(q2_deg: float = 180.0) -> plt.Figure:
+def fig5_12_mu_synthesis() -> plt.Figure:
     """Figure 5.12: perturbed system for mu-synthesis (section 5.4.2), drawn from the text.
 
     The linearized plant ``G(delta1, delta2)`` has the parametric blocks
     ``delta1 I2 = cos q2 I2`` and ``delta2 I2 = sin q2 I2`` (the E-matrix of 5.4.1)
     pulled out; the 2x2 complex Delta with weight ``Wu`` is an input-multiplicative
     uncertainty ``G (I + Wu Delta)`` (Figure 3.9); ``z1 = W1 e``, ``z2 = W2 u``,
-    ``u = K e``.  Weights (5.4.5).  Not yet built by the pipeline.
+    ``u = K e``.  Weights (5.4.5).  The nominal plant is ``delta = 0`` (inertia
+    ``H0``); ``delta = (cos q2, sin q2)`` gives the linearization at ``q2``
+    (``interconnect.manipulator_mu_plant``).  Not yet built by the pipeline.
     """
     d = BlockDiagram(15.0, 8.0)
     y = 3.0
@@ -503,8 +505,10 @@ def fig5_12_mu_synthesis(q2_deg: float = 180.0) -> plt.Figure:
     G = d.block("G", (11.2, y), "$G(\\delta_1, \\delta_2)$", size=(2.6, 1.0))
     par = d.block("par1", (11.2, 4.7), "$\\delta_1 I_2$", size=(1.1, 0.7))
     par2 = d.block("par2", (11.2, 5.9), "$\\delta_2 I_2$", size=(1.1, 0.7))
-    Dl = d.block("Delta", (7.3, 4.7), "$\\Delta$", size=(0.9, 0.8))
-    Wu = d.block("Wu", (8.6, 4.7), "$W_u$", size=(1.0, 0.8))
+    # Wu before Delta (z_Delta = Wu u), as interconnect.manipulator_mu_plant builds it by
+    # default for the design; the same set of plants as Wu after Delta (docs/assumptions.md 39)
+    Wu = d.block("Wu", (7.3, 4.7), "$W_u$", size=(1.0, 0.8))
+    Dl = d.block("Delta", (8.6, 4.7), "$\\Delta$", size=(0.9, 0.8))
     W1 = d.block("W1", (3.0, 5.6), "$W_1$", size=(1.2, 0.8))
     W2 = d.block("W2", (5.6, 5.6), "$W_2$", size=(1.2, 0.8))
     d.wire([(0.6, y), s.left], "$r$", frac=0.35)
@@ -517,9 +521,9 @@ def fig5_12_mu_synthesis(q2_deg: float = 180.0) -> plt.Figure:
     d.wire([K.right, su.left], "$u$", frac=0.35)
     d.wire([ub.centre, W2.bottom])
     d.wire([W2.top, (W2.x, 7.3)], "$z_2$", side="right", frac=0.6)
-    d.wire([ub2.centre, (6.6, Dl.y), Dl.left])
-    d.wire([Dl.right, Wu.left])
-    d.wire([Wu.bottom, su.top])
+    d.wire([ub2.centre, (6.6, Wu.y), Wu.left])
+    d.wire([Wu.right, Dl.left])
+    d.wire([Dl.bottom, su.top])
     d.wire([su.right, G.left], "$\\tilde u$", frac=0.45)
     # parametric blocks: upper LFT channels of G (outputs up on the right, inputs down on the left)
     for blk, dx in ((par, 0.8), (par2, 1.1)):
@@ -528,7 +532,8 @@ def fig5_12_mu_synthesis(q2_deg: float = 180.0) -> plt.Figure:
     qb = d.branch("q", (13.4, y))
     d.wire([G.right, (14.6, y)], "$q$", frac=0.75)
     d.wire([qb.centre, (13.4, 1.4), (2.0, 1.4), s.bottom])
-    d.text((7.6, 0.55), f"linearized at $q_2 = {q2_deg:g}^\\circ$;  $\\delta_1 = \\cos q_2$, $\\delta_2 = \\sin q_2$ "
+    # nominal plant at delta = 0 (H0); the linearization at any q2 is delta = (cos q2, sin q2)
+    d.text((7.6, 0.55), "nominal at $\\delta = 0$;  $\\delta_1 = \\cos q_2$, $\\delta_2 = \\sin q_2$ "
            "(real, repeated);  $\\Delta$: $2\\times 2$ complex, $\\|\\Delta\\|_\\infty \\leq 1$;  weights (5.4.5)",
            fontsize=8.5)
     return d.fig

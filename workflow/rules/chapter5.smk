@@ -289,7 +289,7 @@ rule diagram_fig5_12:
         pdf="figures/fig5_12.pdf",
         png="figures/fig5_12.png",
     params:
-        config=config_sections("designs/manip_mu/q2_deg", "plots"),
+        config=config_sections("plots"),
     log:
         "logs/fig5_12.log",
     conda:

@@ -7,5 +7,5 @@ from lmicontrol.diagrams import fig5_12_mu_synthesis
 from lmicontrol.plotting import save_figure
 
 config = setup_script(snakemake)
-fig = fig5_12_mu_synthesis(q2_deg=config["designs"]["manip_mu"]["q2_deg"])
+fig = fig5_12_mu_synthesis()
 save_figure(fig, [snakemake.output.pdf, snakemake.output.png], dpi=config["plots"]["dpi"])
