@@ -21,23 +21,10 @@ from lmicontrol.models.manipulator import TwoLinkManipulator
 from lmicontrol.models.rtac import RTAC
 from lmicontrol.weights import Weight
 from lmicontrol.interconnect import mixed_sensitivity_plant, weighted_disturbance_plant
+from random_plants import regular_plant
 
 
 # ----------------------------------------------------------------------------- plants
-def regular_plant(seed):
-    """Stable random plant with D12 = [1; 0], D21 = [0, 1] (Riccati applicable)."""
-    rng = np.random.default_rng(seed)
-    n, m1, m2, p1, p2 = 4, 2, 1, 2, 1
-    A = rng.standard_normal((n, n))
-    A = A - (np.max(np.linalg.eigvals(A).real) + 0.5) * np.eye(n)
-    B = rng.standard_normal((n, m1 + m2))
-    C = rng.standard_normal((p1 + p2, n))
-    D = np.zeros((p1 + p2, m1 + m2))
-    D[:p1, m1:] = [[1.0], [0.0]]
-    D[p1:, :m1] = [[0.0, 1.0]]
-    return control.ss(A, B, C, D)
-
-
 def manipulator_plant(q2=np.pi):
     """Mixed-sensitivity plant of section 5.4.1 at q2 (default 180 deg, the design point; 10 states)."""
     G = TwoLinkManipulator().linearize(0.0, q2)

@@ -9,12 +9,8 @@ from lmicontrol.lft import (AffineParameterDependentSystem, ParameterBox, affine
 from lmicontrol.lpv_plants import missile_lft_plant
 
 
-def _abcd(sys):
-    return [np.asarray(M, float) for M in (sys.A, sys.B, sys.C, sys.D)]
-
-
 def _assert_same_realization(G, H, atol=1e-9):
-    for a, b in zip(_abcd(G), _abcd(H)):
+    for a, b in zip(control.ssdata(G), control.ssdata(H)):
         np.testing.assert_allclose(a, b, atol=atol, rtol=1e-9)
 
 

@@ -23,21 +23,14 @@ from lmicontrol.synthesis.hinf_lmi import hinfsyn_lmi
 from lmicontrol.synthesis.polytopic import (
     PolytopicPlant, box_corners, descriptor_closed_loop_vertices, descriptor_to_polytopic, parameter_box,
     polytopic_coordinates, polytopic_hinf, polytopic_plant_from_affine)
+from random_plants import regular_plant
 
 
 # ----------------------------------------------------------------------------- plants
 def regular_plant_matrix(seed):
     """Stable random generalized plant, D12 = [1; 0], D21 = [0, 1] (4 states, 2 w, 1 u, 2 z, 1 y)."""
-    rng = np.random.default_rng(seed)
-    n, m1, m2, p1, p2 = 4, 2, 1, 2, 1
-    A = rng.standard_normal((n, n))
-    A = A - (np.max(np.linalg.eigvals(A).real) + 0.5) * np.eye(n)
-    B = rng.standard_normal((n, m1 + m2))
-    C = rng.standard_normal((p1 + p2, n))
-    D = np.zeros((p1 + p2, m1 + m2))
-    D[:p1, m1:] = [[1.0], [0.0]]
-    D[p1:, :m1] = [[0.0, 1.0]]
-    return np.block([[A, B], [C, D]]), n
+    P = regular_plant(seed)
+    return np.block([[P.A, P.B], [P.C, P.D]]), P.nstates
 
 
 def affine_plant(seed=1, bounds=(0.5, 0.3)):

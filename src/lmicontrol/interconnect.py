@@ -14,15 +14,9 @@ from .errors import ConfigError
 from .weights import Weight
 
 
-def _abcd(sys):
-    sys = control.ss(sys)
-    return (np.asarray(sys.A, float), np.asarray(sys.B, float),
-            np.asarray(sys.C, float), np.asarray(sys.D, float))
-
-
 def _block_diag_weight(weight: Weight, size: int):
     """(A, B, C, D) of ``weight * I_size`` for a proper weight (empty A if static)."""
-    A, B, C, D = _abcd(weight.ss())
+    A, B, C, D = control.ssdata(weight.ss())
     eye = np.eye(size)
     return np.kron(eye, A), np.kron(eye, B), np.kron(eye, C), np.kron(eye, D)
 
@@ -44,7 +38,7 @@ def improper_weight_times_plant(weight: Weight, plant: control.StateSpace):
         plant state and ``x_r`` the remainder's own state,
         ``x_r' = A_r x_r + B_rx x + B_ru u`` (empty when the remainder is zero).
     """
-    A, B, C, D = _abcd(plant)
+    A, B, C, D = control.ssdata(plant)
     quotient, remainder = np.polydiv(np.asarray(weight.num), np.asarray(weight.den))
     quotient = np.atleast_1d(quotient)
     degree = len(quotient) - 1
@@ -116,7 +110,7 @@ def mixed_sensitivity_plant(plant: control.StateSpace, W1: Weight | None = None,
 
     States are ordered ``[x_G, x_W1, x_W2, x_W3]``.
     """
-    Ag, Bg, Cg, Dg = _abcd(plant)
+    Ag, Bg, Cg, Dg = control.ssdata(plant)
     n, p, m = Ag.shape[0], Cg.shape[0], Bg.shape[1]
     blocks = [(Ag, np.zeros((n, p)), Bg, None)]
     z_rows = []
@@ -154,7 +148,7 @@ def weighted_disturbance_plant(plant: control.StateSpace, n_disturbance: int,
     measurement is ``y`` itself (noise-free, so D21 = 0).  With ``u = K y`` the
     map ``d -> y`` is the "sensitivity" ``S = (I - G K)^-1 H`` of section 6.3.
     """
-    A, B, C, D = _abcd(plant)
+    A, B, C, D = control.ssdata(plant)
     n, p = A.shape[0], C.shape[0]
     Bd, Bu = B[:, :n_disturbance], B[:, n_disturbance:]
     Dd, Du = D[:, :n_disturbance], D[:, n_disturbance:]
@@ -194,7 +188,7 @@ def disturbance_closed_loop(plant: control.StateSpace, controller: control.State
     RTAC's "sensitivity" ``S = (I - G K)^-1 H`` (section 6.3) and its impulse response.
     """
     from .analysis.verify import closed_loop
-    A, B, C, D = _abcd(plant)
+    A, B, C, D = control.ssdata(plant)
     p, m = C.shape[0], B.shape[1] - n_disturbance
     C_ext = np.vstack([C, np.zeros((m, A.shape[0])), C])
     D_u = np.zeros((m, B.shape[1]))

@@ -36,13 +36,6 @@ __all__ = [
 ]
 
 
-def _abcd(sys):
-    sys = control.ss(sys)
-    n, m, p = sys.nstates, sys.ninputs, sys.noutputs
-    return (np.asarray(sys.A, float).reshape(n, n), np.asarray(sys.B, float).reshape(n, m),
-            np.asarray(sys.C, float).reshape(p, n), np.asarray(sys.D, float).reshape(p, m))
-
-
 # --------------------------------------------------------------------------------------
 # Parameter box and normalization
 # --------------------------------------------------------------------------------------
@@ -363,7 +356,7 @@ def upper_lft(P, Theta, r: int) -> control.StateSpace:
     ``w_theta = Theta z_theta``; the result maps the remaining inputs to the
     remaining outputs (4.3.1).
     """
-    A, B, C, D = _abcd(P)
+    A, B, C, D = control.ssdata(P)
     m, p = B.shape[1], C.shape[0]
     Theta = np.asarray(Theta, float).reshape(r, r)
     Ac, Bc, Cc, Dc = close_constant_feedback(A, B, C, D, list(range(r)), list(range(r)), Theta,
@@ -378,7 +371,7 @@ def scheduled_controller_matrices(K, Theta, r: int):
     (4.3.13); this is the rule the simulator uses to update the controller
     matrices from the measured parameters.
     """
-    A, B, C, D = _abcd(K)
+    A, B, C, D = control.ssdata(K)
     m, p = B.shape[1], C.shape[0]
     Theta = np.asarray(Theta, float).reshape(r, r)
     return close_constant_feedback(A, B, C, D, list(range(m - r, m)), list(range(p - r, p)), Theta,

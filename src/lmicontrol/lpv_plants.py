@@ -55,18 +55,11 @@ class LPVDesignPlant:
         return self.lft.block_sizes
 
 
-def _abcd(sys):
-    sys = control.ss(sys)
-    n, m, p = sys.nstates, sys.ninputs, sys.noutputs
-    return (np.asarray(sys.A, float).reshape(n, n), np.asarray(sys.B, float).reshape(n, m),
-            np.asarray(sys.C, float).reshape(p, n), np.asarray(sys.D, float).reshape(p, m))
-
-
 def _weight_ss(num, den, name, balanced):
     weight = Weight(tuple(num), tuple(den), name)
     if not weight.is_proper:
         raise ConfigError(f"{name} must be proper for the LFT plant")
-    return _abcd(weight.ss(balanced=balanced))
+    return control.ssdata(weight.ss(balanced=balanced))
 
 
 def missile_lft_plant(z_alpha_bounds=(0.5, 4.0), m_alpha_bounds=(0.0, 106.0),
@@ -120,7 +113,7 @@ def missile_lft_plant(z_alpha_bounds=(0.5, 4.0), m_alpha_bounds=(0.0, 106.0),
     affine = AffineParameterDependentSystem(M0, [M_Z, M_M], n, box, input_names=["delta_m"],
                                             output_names=["a_zv", "q"])
     open_loop = affine_to_lft(affine)
-    A, B, C, D = _abcd(open_loop.plant)
+    A, B, C, D = control.ssdata(open_loop.plant)
     r = open_loop.r
     B_th, B_u = B[:, :r], B[:, r:]
     C_th, C_y = C[:r], C[r:]
@@ -241,7 +234,7 @@ def rtac_lft_plant(params=None, p1_bounds=(0.1, 1.0), p2_bounds=(-20.0, 20.0),
                                             [E1, np.zeros((n, n))], input_names=["F", "N"],
                                             output_names=["theta", "z"])
     open_loop = affine_to_lft(affine)
-    A, Bl, Cl, Dl = _abcd(open_loop.plant)
+    A, Bl, Cl, Dl = control.ssdata(open_loop.plant)
     r = open_loop.r
     if not wn_inverse > 0:
         raise ConfigError("wn_inverse must be > 0")

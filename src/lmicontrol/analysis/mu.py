@@ -851,17 +851,10 @@ def mu_bounds(M, blocks: BlockStructure, *, logd0=None, lmi: bool | str = "auto"
 
 
 # ===================================================================================== frequency sweep
-def _abcd(sys):
-    sys = control.ss(sys)
-    n, m, p = sys.nstates, sys.ninputs, sys.noutputs
-    return (np.asarray(sys.A, float).reshape(n, n), np.asarray(sys.B, float).reshape(n, m),
-            np.asarray(sys.C, float).reshape(p, n), np.asarray(sys.D, float).reshape(p, m))
-
-
 def frequency_response_matrices(sys, omega) -> np.ndarray:
     """``G(j w)`` for each ``w`` in ``omega`` (array ``(len(omega), p, m)``), via a complex Schur form
     of ``A`` so each frequency costs one triangular solve."""
-    A, B, C, D = _abcd(sys)
+    A, B, C, D = control.ssdata(sys)
     omega = np.atleast_1d(np.asarray(omega, float))
     n = A.shape[0]
     out = np.empty((omega.size,) + D.shape, complex)

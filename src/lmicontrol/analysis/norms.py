@@ -14,13 +14,6 @@ import numpy as np
 import control
 
 
-def _abcd(sys):
-    """Return the (A, B, C, D) arrays of a python-control state-space system."""
-    sys = control.ss(sys)
-    return (np.asarray(sys.A, float), np.asarray(sys.B, float),
-            np.asarray(sys.C, float), np.asarray(sys.D, float))
-
-
 def spectral_abscissa(A) -> float:
     """Largest real part of the eigenvalues of ``A`` (``-inf`` for an empty matrix)."""
     A = np.asarray(A, float)
@@ -46,7 +39,7 @@ def hinf_norm(sys, tol: float = 1e-10) -> tuple[float, float]:
         If the system is not asymptotically stable (its H-infinity norm is then
         infinite; the L-infinity norm would be misleading).
     """
-    A, B, C, D = _abcd(sys)
+    A, B, C, D = control.ssdata(sys)
     if A.shape[0] and not is_stable(A):
         raise ValueError(
             f"hinf_norm: system is not stable (spectral abscissa {spectral_abscissa(A):.3g}); "
@@ -80,7 +73,7 @@ def hinf_norm_hamiltonian(sys, rtol: float = 1e-6, omega_grid: np.ndarray | None
     bound starts from the peak of a frequency sweep, so the bisection brackets
     the true norm.
     """
-    A, B, C, D = _abcd(sys)
+    A, B, C, D = control.ssdata(sys)
     n = A.shape[0]
     if n == 0:
         return float(np.linalg.norm(D, 2)) if D.size else 0.0

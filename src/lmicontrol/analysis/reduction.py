@@ -134,13 +134,6 @@ class ControllerReductionResult:
     notes: tuple = field(default_factory=tuple)
 
 
-def _abcd(sys):
-    sys = control.ss(sys)
-    n, m, p = sys.nstates, sys.ninputs, sys.noutputs
-    return (np.asarray(sys.A, float).reshape(n, n), np.asarray(sys.B, float).reshape(n, m),
-            np.asarray(sys.C, float).reshape(p, n), np.asarray(sys.D, float).reshape(p, m))
-
-
 def default_alpha(A) -> float:
     """Default stability boundary ``-1e-10 * max(1, ||A_b||_1)`` (see module docstring).
 
@@ -180,7 +173,7 @@ def stable_unstable_decomposition(sys, alpha: float):
         If the stable and unstable eigenvalues are too close to be separated
         (ill-conditioned Sylvester equation).
     """
-    A, B, C, D = _abcd(sys)
+    A, B, C, D = control.ssdata(sys)
     n = A.shape[0]
     T, Z, ns = sla.schur(A, output="real", sort=lambda re, im: re < alpha)
     Bt, Ct = Z.T @ B, C @ Z
@@ -215,7 +208,7 @@ def _check_order(order, n: int, n_unstable: int, alpha: float) -> int:
 
 def _frequency_grid(*systems, n_points: int = 200) -> np.ndarray:
     """Log grid two decades beyond the pole magnitudes of the given systems, plus 0."""
-    mags = np.concatenate([np.abs(np.linalg.eigvals(_abcd(s)[0])) for s in systems
+    mags = np.concatenate([np.abs(np.linalg.eigvals(control.ssdata(s)[0])) for s in systems
                            if s.nstates] or [np.ones(1)])
     mags = mags[mags > 0]
     lo = max(mags.min() / 100, 1e-8) if mags.size else 1e-3
@@ -281,7 +274,7 @@ def reduce_controller(K, order: int, method: str = "balance", *, alpha: float | 
     if K.dt not in (0, None):
         raise ConfigError(f"reduce_controller: only continuous-time controllers are supported "
                           f"(got dt = {K.dt})")
-    A, B, C, D = _abcd(K)
+    A, B, C, D = control.ssdata(K)
     n, m, p = A.shape[0], B.shape[1], C.shape[0]
     if alpha is None:
         alpha = default_alpha(A)

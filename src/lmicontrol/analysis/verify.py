@@ -36,16 +36,6 @@ from .norms import hamiltonian_matrix, hinf_norm, hinf_norm_hamiltonian, spectra
 __all__ = ["closed_loop", "verify_controller", "partition_plant", "frequency_sweep_norm"]
 
 
-def _abcd(sys):
-    sys = control.ss(sys)
-    A = np.atleast_2d(np.asarray(sys.A, float))
-    B = np.asarray(sys.B, float).reshape(sys.nstates, sys.ninputs)
-    C = np.asarray(sys.C, float).reshape(sys.noutputs, sys.nstates)
-    D = np.asarray(sys.D, float).reshape(sys.noutputs, sys.ninputs)
-    A = A.reshape(sys.nstates, sys.nstates)
-    return A, B, C, D
-
-
 def partition_plant(P, nmeas: int, ncon: int):
     """Split a generalized plant into its blocks.
 
@@ -60,7 +50,7 @@ def partition_plant(P, nmeas: int, ncon: int):
     ValueError
         If ``nmeas``/``ncon`` are not between 1 and the number of outputs/inputs.
     """
-    A, B, C, D = _abcd(P)
+    A, B, C, D = control.ssdata(P)
     p, m = D.shape
     if not (0 < ncon <= m) or not (0 < nmeas <= p):
         raise ValueError(f"partition_plant: need 0 < ncon <= {m} and 0 < nmeas <= {p}, "
@@ -98,7 +88,7 @@ def closed_loop(P, K, nmeas: int, ncon: int) -> control.StateSpace:
     """
     pp = partition_plant(P, nmeas, ncon)
     if isinstance(K, control.StateSpace) or isinstance(K, control.TransferFunction):
-        AK, BK, CK, DK = _abcd(K)
+        AK, BK, CK, DK = control.ssdata(K)
     else:
         DK = np.atleast_2d(np.asarray(K, float))
         AK = np.zeros((0, 0)); BK = np.zeros((0, DK.shape[1])); CK = np.zeros((DK.shape[0], 0))
@@ -136,7 +126,7 @@ def frequency_sweep_norm(sys, n_grid: int = 600, refine: int = 60, extra_frequen
     each evaluation is a triangular solve (robust for stiff systems).
     """
     import scipy.linalg as sla
-    A, B, C, D = _abcd(sys)
+    A, B, C, D = control.ssdata(sys)
     n = A.shape[0]
     if n == 0:
         return float(np.linalg.norm(D, 2)) if D.size else 0.0
@@ -181,7 +171,7 @@ def _hamiltonian_bracket_ok(sys, gamma: float) -> bool:
     imaginary axis relative to its *largest* eigenvalue -- stricter than the
     per-eigenvalue test of :func:`hinf_norm_hamiltonian`.  On stiff closed loops
     (poles from ~1e-3 to ~1e7) it fails, and the frequency sweep is used instead."""
-    A, B, C, D = _abcd(sys)
+    A, B, C, D = control.ssdata(sys)
     if gamma <= np.linalg.norm(D, 2):
         return False
     eig = np.linalg.eigvals(hamiltonian_matrix(A, B, C, D, gamma))

@@ -65,7 +65,7 @@ import cvxpy as cp
 
 from ..errors import InfeasibleError, NotStabilizableError, SolverError, VerificationError
 from ..analysis.verify import closed_loop, partition_plant, verify_controller
-from .lmi_tools import explicit_projection_solution
+from .lmi_tools import controller_from_transformed, explicit_projection_solution
 
 __all__ = ["hinfsyn_lmi", "HinfSynthesisResult", "check_stabilizable_detectable"]
 
@@ -197,13 +197,13 @@ _SOLVER_OPTS = {
 }
 
 
-def _run_solver(prob, solver):
-    """``prob.solve`` with this module's options for ``solver``, warnings silenced.
+def _run_solver(prob, solver, extra_options=None):
+    """``prob.solve`` with this module's options for ``solver`` (updated by ``extra_options``), warnings silenced.
 
     A Clarabel build without the faer linear solver ("Bad settings") is retried
     with its default QDLDL solver, so older wheels still work (only slower).
     """
-    opts = dict(_SOLVER_OPTS.get(solver, {}))
+    opts = dict(_SOLVER_OPTS.get(solver, {}), **(extra_options or {}))
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", UserWarning)
         try:
@@ -246,6 +246,9 @@ class _RSLmis:
     statuses alone are not trusted -- on badly scaled plants the solvers report
     "optimal" for points that violate the constraints.
     """
+
+    # how every SDP of this class is solved; subclasses may substitute a retry policy
+    _solve = staticmethod(_run_solver)
 
     def __init__(self, A, B1, C1, D11, NR, NS, rs_bound, margin):
         self.A, self.B1, self.C1, self.D11, self.NR, self.NS = A, B1, C1, D11, NR, NS
@@ -296,7 +299,7 @@ class _RSLmis:
         status, used = "solver failed", None
         for s in [solver] + ([x for x in ("CLARABEL", "SCS") if x != solver] if fallback else []):
             try:
-                _run_solver(self.prob, s)
+                self._solve(self.prob, s)
                 status, used = self.prob.status, s
             except cp.error.SolverError:
                 status, used = "solver failed", s
@@ -333,7 +336,7 @@ class _RSLmis:
             self.eta.value = float(eta)
             t0 = time.perf_counter()
             try:
-                _run_solver(self.prob_c, solver)
+                self._solve(self.prob_c, solver)
                 status = self.prob_c.status
             except cp.error.SolverError:
                 status = "solver failed"
@@ -412,6 +415,48 @@ class _RSLmis:
             else:
                 lo = mid
         return best[0], best[1], best[2], lo
+
+def _initial_state_scaling(option, A, B, C, who: str, error=ValueError) -> np.ndarray:
+    """The initial diagonal state similarity ``t`` (``x = diag(t) x~``) for ``state_scaling=option``:
+    SLICOT TB01ID balancing of ``(A, B, C)`` (``"balance"``), none, or a given positive vector."""
+    n = A.shape[0]
+    if isinstance(option, str) and option == "balance" and n:
+        return _balance_states(A, B, C)
+    if option is None or (isinstance(option, str) and option == "none") or not n:
+        return np.ones(n)
+    if not isinstance(option, str):
+        t = np.asarray(option, float).ravel()
+        if t.shape != (n,) or np.any(t <= 0) or not np.all(np.isfinite(t)):
+            raise error(f"{who}: state_scaling vector must be positive, finite, of length n")
+        return t
+    raise error(f"{who}: unknown state_scaling {option!r}")
+
+
+def _two_stage_bisection(build, t, initial, gamma_rtol, rs_balancing, rs_balancing_rtol, solver, fallback,
+                         info):
+    """Certified gamma bisection, twice with ``rs_balancing`` (step 3 of the module docstring).
+
+    ``build(t) -> (data, lmis)`` builds the scaled data and LMIs for the state
+    scaling ``t``; ``initial`` is ``build(t)`` already done.  Stage 1 bisects to
+    ``rs_balancing_rtol``; the states are then rescaled so that ``R`` and ``S``
+    have equal diagonals and stage 2 bisects to ``gamma_rtol``, starting from
+    the stage-1 point.  Returns ``(gamma_lmi, R, S, data, lmis)`` in the final
+    coordinates; ``info`` gets ``gamma_stage1`` and ``gamma_lower``.
+    """
+    data, lmis = initial
+    hi0, down, start = None, 4.0, None
+    if rs_balancing and len(t):
+        gA, RA, SA, _ = lmis.bisect(rs_balancing_rtol, solver, fallback, info)
+        tb = (np.diag(RA) / np.diag(SA)) ** 0.25
+        info["gamma_stage1"] = gA
+        data, lmis = build(t * tb)
+        hi0, down = gA, 1.05
+        # the stage-1 point in the new coordinates (certified again inside bisect)
+        start = (RA / tb[:, None] / tb[None, :], SA * tb[:, None] * tb[None, :])
+    gamma_lmi, Rv, Sv, lo = lmis.bisect(gamma_rtol, solver, fallback, info, gamma_hi=hi0, down=down, start=start)
+    info["gamma_lower"] = lo
+    return gamma_lmi, Rv, Sv, data, lmis
+
 
 # --------------------------------------------------------------------------- main entry
 class _Scaled:
@@ -540,18 +585,12 @@ def hinfsyn_lmi(P, nmeas: int, ncon: int, *, gamma: float | None = None, gamma_r
     info: dict = {"solver_steps": [], "rs_bound": rs_bound, "lmi_margin": lmi_margin}
 
     # ---------------------------------------------------------------- initial scaling
-    if isinstance(state_scaling, str) and state_scaling == "balance" and n:
-        t = _balance_states(A, np.hstack([B1, B2]), np.vstack([C1, C2]))
-    elif state_scaling is None or (isinstance(state_scaling, str) and state_scaling == "none") or not n:
-        t = np.ones(n)
-    elif not isinstance(state_scaling, str):
-        t = np.asarray(state_scaling, float).ravel()
-        if t.shape != (n,) or np.any(t <= 0) or not np.all(np.isfinite(t)):
-            raise ValueError("hinfsyn_lmi: state_scaling vector must be positive, finite, of length n")
-    else:
-        raise ValueError(f"hinfsyn_lmi: unknown state_scaling {state_scaling!r}")
-    sc = _Scaled(pp, t, io_scaling)
-    lmis = sc.lmis(rs_bound, lmi_margin)
+    t = _initial_state_scaling(state_scaling, A, np.hstack([B1, B2]), np.vstack([C1, C2]), "hinfsyn_lmi")
+    def build(tvec):
+        sc_ = _Scaled(pp, tvec, io_scaling)
+        return sc_, sc_.lmis(rs_bound, lmi_margin)
+
+    sc, lmis = build(t)
 
     # ---------------------------------------------------------------- step 1: (R, S)
     if gamma is not None:
@@ -571,20 +610,8 @@ def hinfsyn_lmi(P, nmeas: int, ncon: int, *, gamma: float | None = None, gamma_r
         gamma_lmi = float(gamma)
         levels = [gamma_lmi]
     else:
-        hi0, down, start = None, 4.0, None
-        if rs_balancing and n:
-            gA, RA, SA, loA = lmis.bisect(rs_balancing_rtol, solver, solver_fallback, info)
-            tb = (np.diag(RA) / np.diag(SA)) ** 0.25
-            info["gamma_stage1"] = gA
-            t = t * tb
-            sc = _Scaled(pp, t, io_scaling)
-            lmis = sc.lmis(rs_bound, lmi_margin)
-            hi0, down = gA, 1.05
-            # the stage-1 point in the new coordinates (certified again inside bisect)
-            start = (RA / tb[:, None] / tb[None, :], SA * tb[:, None] * tb[None, :])
-        gamma_lmi, Rv, Sv, lo = lmis.bisect(gamma_rtol, solver, solver_fallback, info,
-                                            gamma_hi=hi0, down=down, start=start)
-        info["gamma_lower"] = lo
+        gamma_lmi, Rv, Sv, sc, lmis = _two_stage_bisection(build, t, (sc, lmis), gamma_rtol, rs_balancing,
+                                                           rs_balancing_rtol, solver, solver_fallback, info)
         levels = [gamma_lmi * (1 + b * gamma_rtol) for b in gamma_backoff]
     info["state_scaling"], info["u_scaling"], info["y_scaling"] = sc.t, sc.su, sc.sy
     info["gamma_step1"] = gamma_lmi
@@ -842,13 +869,8 @@ def _solve_theta_congruence(A, B1, B2, C1, C2, D11, D12, D21, R, S, M, N, gamma_
         step = dict(step="controller (SDP, congruence form)", solver=used, status=st, time=dt, check=lmax)
     info["solver_steps"].append(step)
     info["controller_lmi_max_eig"] = lmax
-    Ah, Bh, Ch, Dh = Th[:n, :n], Th[:n, n:], Th[n:, :n], Th[n:, n:]
-    DK = Dh
-    Minv_T = np.linalg.inv(M.T)
-    Ninv = np.linalg.inv(N)
-    CK = (Ch - DK @ C2 @ R) @ Minv_T
-    BK = Ninv @ (Bh - S @ B2 @ DK)
-    AK = Ninv @ (Ah - N @ BK @ C2 @ R - S @ B2 @ CK @ M.T - S @ (A + B2 @ DK @ C2) @ R) @ Minv_T
+    AK, BK, CK, DK = controller_from_transformed(Th[:n, :n], Th[:n, n:], Th[n:, :n], Th[n:, n:],
+                                                 A, B2, C2, R, S, M, N)
     return np.block([[AK, BK], [CK, DK]])
 
 

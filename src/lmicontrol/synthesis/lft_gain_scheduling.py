@@ -82,7 +82,7 @@ import cvxpy as cp
 
 from ..errors import ConfigError, InfeasibleError, SolverError, VerificationError
 from ..lft import theta_matrix, upper_lft, lower_lft
-from .lmi_tools import explicit_projection_solution
+from .lmi_tools import controller_from_transformed, explicit_projection_solution
 
 __all__ = ["LFTSynthesisOptions", "LFTGainScheduledResult", "lft_gain_scheduled_hinf",
            "partition_lft_plant", "verify_gain_scheduled"]
@@ -342,13 +342,6 @@ class LFTGainScheduledResult:
 # --------------------------------------------------------------------------------------
 # Plant partition (4.3.8)
 # --------------------------------------------------------------------------------------
-def _abcd(sys):
-    sys = control.ss(sys)
-    n, m, p = sys.nstates, sys.ninputs, sys.noutputs
-    return (np.asarray(sys.A, float).reshape(n, n), np.asarray(sys.B, float).reshape(n, m),
-            np.asarray(sys.C, float).reshape(p, n), np.asarray(sys.D, float).reshape(p, m))
-
-
 def partition_lft_plant(P, block_sizes, nmeas: int, ncon: int) -> dict:
     """Split ``P`` of (4.3.8) into its blocks.
 
@@ -358,7 +351,7 @@ def partition_lft_plant(P, block_sizes, nmeas: int, ncon: int) -> dict:
         ``A, B_th, B1, B2, C_th, C1, C2, D_thth, D_th1, D_th2, D_1th, D11, D12,
         D_2th, D21, D22`` and the sizes ``n, r, m1, m2, p1, p2``.
     """
-    A, B, C, D = _abcd(P)
+    A, B, C, D = control.ssdata(P)
     r = int(sum(block_sizes))
     n = A.shape[0]
     m, p = B.shape[1], C.shape[0]
@@ -420,7 +413,7 @@ def _io_scaled_plant(P, block_sizes, nmeas, ncon):
 
     Returns the scaled plant and ``(Su, Sy)`` (diagonals), to be undone on the controller.
     """
-    A, B, C, D = _abcd(P)
+    A, B, C, D = control.ssdata(P)
     m, p = B.shape[1], C.shape[0]
     r = int(sum(block_sizes))
     cols = np.vstack([B[:, m - ncon:], D[:, m - ncon:]])
@@ -695,7 +688,7 @@ def _rebalanced_plant(P, block_sizes, vals, return_values=False):
     inside the repeated block of ``theta_i`` (so ``D Theta = Theta D`` and
     ``F_u(P~, Theta) = F_u(P, Theta)``); ``J3 -> D J3 D^T``, ``L3 -> D^-T L3 D^-1``.
     """
-    A, B, C, Dm = _abcd(P)
+    A, B, C, Dm = control.ssdata(P)
     T = _balancing_transform(vals["R"], vals["S"])
     Ti = np.linalg.inv(T)
     r = int(sum(block_sizes))
@@ -857,13 +850,8 @@ def _reconstruct_congruence(parts, block_sizes, vals, gamma, options, info):
         raise SolverError(f"reconstruction: the controller LMI (congruence form of (4.3.21)) is not "
                           f"satisfied (largest eigenvalue {lmax:.3g}; projection margins "
                           f"{info['projection_max_eig']}); try a larger gamma_backoff")
-    Ah, Bh, Ch, Dh = Th[:n, :n], Th[:n, n:], Th[n:, :n], Th[n:, n:]
-    DK = Dh
-    Minv_T = np.linalg.inv(M.T)
-    Ninv = np.linalg.inv(N)
-    CK = (Ch - DK @ C2a @ R) @ Minv_T
-    BK = Ninv @ (Bh - S @ B2a @ DK)
-    AK = Ninv @ (Ah - N @ BK @ C2a @ R - S @ B2a @ CK @ M.T - S @ (A + B2a @ DK @ C2a) @ R) @ Minv_T
+    AK, BK, CK, DK = controller_from_transformed(Th[:n, :n], Th[:n, n:], Th[n:, :n], Th[n:, n:],
+                                                 A, B2a, C2a, R, S, M, N)
     return AK, BK, CK, DK, n
 
 
@@ -1106,7 +1094,7 @@ def lft_gain_scheduled_hinf(P, block_sizes, nmeas: int, ncon: int, gamma: float 
     parts0 = partition_lft_plant(P, block_sizes, nmeas, ncon)
     # Time scaling s -> s / omega_s: A/omega, B and C by 1/sqrt(omega) (same H-inf norms).
     omega_s = _frequency_scale(parts0["A"], opt.frequency_scale)
-    A, B, C, D = _abcd(P)
+    A, B, C, D = control.ssdata(P)
     Ps = control.ss(A / omega_s, B / np.sqrt(omega_s), C / np.sqrt(omega_s), D)
     u_scale, y_scale = np.ones(ncon), np.ones(nmeas)
     if opt.io_scaling:

@@ -46,3 +46,21 @@ def explicit_projection_solution(Psi, Gam, Lam, factors=(1.5, 2.0, 5.0, 10.0, 10
         if lmax < best[1]:
             best = (Theta, lmax, rho)
     return best
+
+
+def controller_from_transformed(Ah, Bh, Ch, Dh, A, B2, C2, R, S, M, N):
+    """Undo the change of controller variables of the congruence-form reconstruction.
+
+    The transformed variables ``(Ah, Bh, Ch, Dh)`` (affine in the controller
+    once ``R``, ``S``, ``M``, ``N`` with ``M N^T = I - R S`` are fixed) give
+    ``D_K = Dh``, ``C_K = (Ch - D_K C2 R) M^-T``, ``B_K = N^-1 (Bh - S B2 D_K)``
+    and ``A_K = N^-1 (Ah - N B_K C2 R - S B2 C_K M^T - S (A + B2 D_K C2) R) M^-T``.
+    Returns ``(A_K, B_K, C_K, D_K)``.
+    """
+    DK = Dh
+    Minv_T = np.linalg.inv(M.T)
+    Ninv = np.linalg.inv(N)
+    CK = (Ch - DK @ C2 @ R) @ Minv_T
+    BK = Ninv @ (Bh - S @ B2 @ DK)
+    AK = Ninv @ (Ah - N @ BK @ C2 @ R - S @ B2 @ CK @ M.T - S @ (A + B2 @ DK @ C2) @ R) @ Minv_T
+    return AK, BK, CK, DK

@@ -65,7 +65,6 @@ the last ``ncon`` inputs are ``u``, the last ``nmeas`` outputs are ``y``, and
 from __future__ import annotations
 
 import time
-import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -76,8 +75,8 @@ from ..errors import ConfigError, InfeasibleError, NotStabilizableError, SolverE
 from ..analysis.verify import closed_loop, partition_plant, verify_controller
 from ..lft import AffineParameterDependentSystem, ParameterBox
 from . import hinf_lmi as _hinf_lmi
-from .hinf_lmi import (_RSLmis, _Scaled, _balance_states, _null, _solve_theta, _solve_theta_congruence,
-                       _sym, check_stabilizable_detectable)
+from .hinf_lmi import (_RSLmis, _Scaled, _initial_state_scaling, _null, _solve_theta, _solve_theta_congruence,
+                       _sym, _two_stage_bisection, check_stabilizable_detectable)
 
 __all__ = [
     "PolytopicPlant", "PolytopicHinfResult", "DescriptorCoverReport",
@@ -88,16 +87,9 @@ __all__ = [
 
 
 # --------------------------------------------------------------------------- small helpers
-def _abcd(sys):
-    sys = control.ss(sys)
-    n, m, p = sys.nstates, sys.ninputs, sys.noutputs
-    return (np.asarray(sys.A, float).reshape(n, n), np.asarray(sys.B, float).reshape(n, m),
-            np.asarray(sys.C, float).reshape(p, n), np.asarray(sys.D, float).reshape(p, m))
-
-
 def _ss_combination(systems, weights):
     """State-space system with matrices ``sum_i w_i (A_i, B_i, C_i, D_i)`` (same realization sizes)."""
-    mats = [_abcd(s) for s in systems]
+    mats = [control.ssdata(s) for s in systems]
     A, B, C, D = (sum(w * m[k] for w, m in zip(weights, mats)) for k in range(4))
     if A.shape[0] == 0:
         return control.ss([], [], [], D)
@@ -342,29 +334,17 @@ def _run_polytopic_solver(prob, solver):
 
     Returns after the first set with which the solver returns a status (a
     :class:`cvxpy.error.SolverError` -- Clarabel's NumericalError -- moves on to
-    the next set; the last one is re-raised).  Other solvers use
-    :func:`lmicontrol.synthesis.hinf_lmi._run_solver` unchanged.
+    the next set; the last one is re-raised).  Each attempt is
+    :func:`lmicontrol.synthesis.hinf_lmi._run_solver` with the set's options on
+    top of the kernel's; other solvers use it unchanged.
     """
     if solver != "CLARABEL":
         _hinf_lmi._run_solver(prob, solver)
         return
     last = None
-    saved = dict(_hinf_lmi._SOLVER_OPTS["CLARABEL"])
     for extra in _CLARABEL_OPTION_SETS:
-        opts = dict(saved, **extra)
         try:
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore", UserWarning)
-                try:
-                    prob.solve(solver="CLARABEL", **opts)
-                except cp.error.SolverError:
-                    raise
-                except Exception as exc:  # clarabel wheel without faer ("Bad settings")
-                    if "direct_solve_method" not in str(exc):
-                        raise
-                    opts.pop("direct_solve_method", None)
-                    opts.pop("max_threads", None)
-                    prob.solve(solver="CLARABEL", **opts)
+            _hinf_lmi._run_solver(prob, "CLARABEL", extra)
             return
         except cp.error.SolverError as exc:
             last = exc
@@ -385,8 +365,12 @@ class _PolytopicRSLmis(_RSLmis):
 
     Reuses the certified feasibility solve, the bisection and the centering of
     :class:`~lmicontrol.synthesis.hinf_lmi._RSLmis`; only the constraint set
-    (all vertices) and the numpy certificate (worst vertex) differ.
+    (all vertices), the numpy certificate (worst vertex) and the solve policy
+    (:func:`_run_polytopic_solver`) differ.
     """
+
+    # every SDP (feasibility, centering) goes through the Clarabel retry policy
+    _solve = staticmethod(_run_polytopic_solver)
 
     def __init__(self, scs, rs_bound, margin):
         ref = scs[0]
@@ -428,52 +412,6 @@ class _PolytopicRSLmis(_RSLmis):
         eR = np.array([np.linalg.eigvalsh(_sym(_RSLmis.lmi_r(vd, R, g, np))).max() for vd in self.vertex_data])
         eS = np.array([np.linalg.eigvalsh(_sym(_RSLmis.lmi_s(vd, S, g, np))).max() for vd in self.vertex_data])
         return eR, eS
-
-    def feasible(self, gamma, solver, fallback=False):
-        """Certified feasibility at ``gamma`` (as :meth:`_RSLmis.feasible`, with :func:`_run_polytopic_solver`)."""
-        self.g.value = float(gamma)
-        t0 = time.perf_counter()
-        status, used = "solver failed", None
-        for s in [solver] + ([x for x in ("CLARABEL", "SCS") if x != solver] if fallback else []):
-            try:
-                _run_polytopic_solver(self.prob, s)
-                status, used = self.prob.status, s
-            except cp.error.SolverError:
-                status, used = "solver failed", s
-                continue
-            if status in (cp.INFEASIBLE, cp.INFEASIBLE_INACCURATE):
-                break
-            if self.R.value is not None:
-                chk = self.check(self.R.value, self.S.value, gamma)
-                if max(chk) < 0:
-                    return True, self.R.value, self.S.value, dict(
-                        step=f"feasibility gamma={gamma:.6g}", solver=s, status=status,
-                        time=time.perf_counter() - t0, check=chk)
-                status = f"{status} (point fails certificate)"
-        return False, None, None, dict(step=f"feasibility gamma={gamma:.6g}", solver=used, status=status,
-                                       time=time.perf_counter() - t0, check=None)
-
-    def center(self, gamma, etas, solver, fallback, info, margin=None):
-        """Centering as :meth:`_RSLmis.center` (all vertices), solved with :func:`_run_polytopic_solver`."""
-        self.g.value = float(gamma)
-        self.cmargin.value = max(self.margin, margin or 0.0)
-        for eta in etas:
-            self.eta.value = float(eta)
-            t0 = time.perf_counter()
-            try:
-                _run_polytopic_solver(self.prob_c, solver)
-                status = self.prob_c.status
-            except cp.error.SolverError:
-                status = "solver failed"
-            rec = dict(step=f"centering gamma={gamma:.6g} eta={eta:g}", solver=solver, status=status,
-                       time=time.perf_counter() - t0, check=None)
-            info["solver_steps"].append(rec)
-            if status in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE) and self.R.value is not None:
-                chk = self.check(self.R.value, self.S.value, gamma)
-                rec["check"] = chk
-                if max(chk) < 0:
-                    return eta, self.R.value, self.S.value
-        return None, None, None
 
     def check(self, R, S, g):
         """Worst vertex of (3.5.1), (3.5.2), and minus the smallest eigenvalue of (3.5.3)."""
@@ -622,16 +560,8 @@ def polytopic_hinf(vertices, nmeas: int | None = None, ncon: int | None = None, 
 
     # ---------------------------------------------------------------- common scaling
     mean = {k: sum(q[k] for q in parts) / N for k in ("A", "B1", "B2", "C1", "C2")}
-    if isinstance(state_scaling, str) and state_scaling == "balance" and n:
-        t = _balance_states(mean["A"], np.hstack([mean["B1"], mean["B2"]]), np.vstack([mean["C1"], mean["C2"]]))
-    elif state_scaling is None or (isinstance(state_scaling, str) and state_scaling == "none") or not n:
-        t = np.ones(n)
-    elif not isinstance(state_scaling, str):
-        t = np.asarray(state_scaling, float).ravel()
-        if t.shape != (n,) or np.any(t <= 0) or not np.all(np.isfinite(t)):
-            raise ConfigError("polytopic_hinf: state_scaling vector must be positive, finite, of length n")
-    else:
-        raise ConfigError(f"polytopic_hinf: unknown state_scaling {state_scaling!r}")
+    t = _initial_state_scaling(state_scaling, mean["A"], np.hstack([mean["B1"], mean["B2"]]),
+                               np.vstack([mean["C1"], mean["C2"]]), "polytopic_hinf", ConfigError)
 
     def build(tvec):
         scs_ = [_Scaled(q, tvec, io_scaling) for q in parts]
@@ -656,18 +586,8 @@ def polytopic_hinf(vertices, nmeas: int | None = None, ncon: int | None = None, 
                     f"{rec['status']}) that violates the vertex LMIs. Try the other solver or a larger gamma.")
             gamma_lmi, levels = float(gamma), [float(gamma)]
         else:
-            hi0, down, start = None, 4.0, None
-            if rs_balancing and n:
-                gA, RA, SA, _ = lmis.bisect(rs_balancing_rtol, solver, solver_fallback, info)
-                tb = (np.diag(RA) / np.diag(SA)) ** 0.25
-                info["gamma_stage1"] = gA
-                t = t * tb
-                scs, lmis = build(t)
-                hi0, down = gA, 1.05
-                start = (RA / tb[:, None] / tb[None, :], SA * tb[:, None] * tb[None, :])
-            gamma_lmi, Rv, Sv, lo = lmis.bisect(gamma_rtol, solver, solver_fallback, info,
-                                                gamma_hi=hi0, down=down, start=start)
-            info["gamma_lower"] = lo
+            gamma_lmi, Rv, Sv, scs, lmis = _two_stage_bisection(
+                build, t, (scs, lmis), gamma_rtol, rs_balancing, rs_balancing_rtol, solver, solver_fallback, info)
             levels = [gamma_lmi * (1 + b * gamma_rtol) for b in gamma_backoff]
     except InfeasibleError as exc:
         if str(exc).startswith("polytopic_hinf"):
@@ -1019,7 +939,7 @@ def descriptor_closed_loop_vertices(system: AffineParameterDependentSystem, resu
                               "closed loop is then not polytopic in the same coordinates")
         if np.abs(D22).max(initial=0) > 0:
             raise ConfigError("descriptor_closed_loop_vertices: D22 != 0")
-        AK, BK, CK, DK = _abcd(result.vertex_controllers[i])
+        AK, BK, CK, DK = control.ssdata(result.vertex_controllers[i])
         k = AK.shape[0]
         Acl = np.block([[A + B2 @ DK @ C2, B2 @ CK], [BK @ C2, AK]])
         Ecl = np.block([[E, np.zeros((n, k))], [np.zeros((k, n)), np.eye(k)]])
@@ -1063,7 +983,7 @@ def manipulator_polytopic_problem(manipulator=None, time_constant: float = 0.001
 
     def gen(Ag):
         P, sizes = mixed_sensitivity_plant(control.ss(Ag, pf["B"], Cg, np.zeros((Cg.shape[0], 2))), W1, W2)
-        A, B, C, D = _abcd(P)
+        A, B, C, D = control.ssdata(P)
         return np.block([[A, B], [C, D]]), sizes
 
     S0, sizes = gen(pf["A0"])
