@@ -26,7 +26,7 @@ import control
 from lmicontrol.errors import LmiControlError
 from lmicontrol.case_studies import manip_hinf_problem, rtac_hinf_problem
 from lmicontrol.config import load_config
-from lmicontrol.synthesis.hinf_lmi import hinfsyn_lmi
+from lmicontrol.synthesis.hinf_lmi import HinfLmiOptions, hinfsyn_lmi
 from lmicontrol.synthesis.riccati import hinfsyn_riccati
 
 
@@ -83,7 +83,7 @@ def main(repeat: int = 1):
     for name, (P, s), note in cases:
         ny, nu = s["n_y"], s["n_u"]
         runs = [("LMI (defaults)", lambda: hinfsyn_lmi(P, ny, nu)),
-                ("LMI, rs_balancing=False", lambda: hinfsyn_lmi(P, ny, nu, rs_balancing=False)),
+                ("LMI, rs_balancing=False", lambda: hinfsyn_lmi(P, ny, nu, options=HinfLmiOptions(rs_balancing=False))),
                 ("Riccati (control.hinfsyn)", lambda: hinfsyn_riccati(P, ny, nu, timeout=20))]
         if name == "manipulator, q2 = 0 deg":
             runs = runs[:1]

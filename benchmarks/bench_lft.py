@@ -20,6 +20,12 @@ import numpy as np
 
 from lmicontrol.lpv_plants import missile_lft_plant
 from lmicontrol.synthesis.lft_gain_scheduling import lft_gain_scheduled_hinf
+from lmicontrol.synthesis.lft_gain_scheduling import LFTSynthesisOptions
+
+
+def lft_options(n_random=200, seed=0, **fields):
+    """LFTSynthesisOptions with ``n_random`` random frozen points and ``seed`` in the verification."""
+    return LFTSynthesisOptions(**fields).with_verify(n_points=n_random, seed=seed)
 
 
 def _cases():
@@ -45,8 +51,7 @@ def main(repeat: int = 1):
         for _ in range(repeat):
             t0 = time.perf_counter()
             try:
-                res = lft_gain_scheduled_hinf(dp.plant, dp.block_sizes, dp.nmeas, dp.ncon, seed=20021,
-                                              **options)
+                res = lft_gain_scheduled_hinf(dp.plant, dp.block_sizes, dp.nmeas, dp.ncon, options=lft_options(seed=20021, **options))
             except Exception as exc:            # report, do not hide
                 err = f"{type(exc).__name__}: {str(exc)[:160]}"
                 times.append(time.perf_counter() - t0)

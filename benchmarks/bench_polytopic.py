@@ -25,6 +25,12 @@ from lmicontrol.analysis.quadratic_stability import quadratic_stability
 from lmicontrol.synthesis.polytopic import (
     descriptor_closed_loop_vertices, descriptor_to_polytopic, manipulator_polytopic_problem, parameter_box,
     polytopic_hinf, polytopic_plant_from_affine)
+from lmicontrol.synthesis.polytopic import PolytopicOptions
+
+
+def polytopic_options(n_verify=20, seed=0, **fields):
+    """PolytopicOptions with ``n_verify`` random frozen points and ``seed`` in the verification."""
+    return PolytopicOptions(**fields).with_verify(n_points=n_verify, seed=seed)
 
 
 def random_affine_system(k, seed=1, n=4):
@@ -75,8 +81,7 @@ def main():
         for _ in range(args.repeat):
             t0 = time.perf_counter()
             try:
-                res = polytopic_hinf(plant, n_verify=args.n_verify,
-                                     frozen_plant=None if report is None else report.frozen_plant)
+                res = polytopic_hinf(plant, frozen_plant=None if report is None else report.frozen_plant, options=polytopic_options(n_verify=args.n_verify))
             except Exception as exc:       # report the failure, keep benchmarking
                 err = exc
             times.append(time.perf_counter() - t0)

@@ -99,7 +99,8 @@ designs:
       W1: {given: inverse, gain: 1.25, zeros: [-0.007, -0.007], poles: [-0.7826, -0.7826]}
       W2: {given: inverse, gain: 1.0e-4, zeros: [-1.0e+7], poles: [-10.0]}
     synthesis:
-      n_verify: 20         # seeded random frozen points checked on the true descriptor plant, besides the 8 vertices
+      verify:
+        n_points: 20       # seeded random frozen points checked on the true descriptor plant, besides the 8 vertices
     lpv_step:              # Figure 5.25: the LPV loop with p(t) on the spiral of Figure 5.24 (pdsimul)
       step_amplitude: [0.01, 0.01]   # rad
       t_final: 10.0

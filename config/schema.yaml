@@ -126,7 +126,13 @@ properties:
           synthesis:
             type: object
             properties:
-              n_verify: {type: integer, minimum: 0}
+              verify:
+                type: object
+                properties:
+                  n_points: {type: integer, minimum: 0}
+                  rtol: {type: number, minimum: 0}
+                  seed: {type: integer, minimum: 0}
+                additionalProperties: false
             additionalProperties: false
           lpv_step:
             type: object

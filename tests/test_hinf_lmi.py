@@ -15,7 +15,7 @@ import control
 from lmicontrol.errors import InfeasibleError, NotStabilizableError
 from lmicontrol.analysis.verify import verify_controller
 from lmicontrol.analysis.norms import hinf_norm
-from lmicontrol.synthesis.hinf_lmi import hinfsyn_lmi, HinfSynthesisResult
+from lmicontrol.synthesis.hinf_lmi import HinfLmiOptions, hinfsyn_lmi, HinfSynthesisResult
 from lmicontrol.synthesis.riccati import hinfsyn_riccati, shift_imaginary_axis_modes
 from lmicontrol.models.manipulator import TwoLinkManipulator
 from lmicontrol.models.rtac import RTAC
@@ -60,7 +60,7 @@ def rtac_result():
 def test_lmi_matches_riccati_on_regular_plant(seed):
     P = regular_plant(seed)
     ric = hinfsyn_riccati(P, 1, 1)
-    lmi = hinfsyn_lmi(P, 1, 1, gamma_rtol=1e-3)
+    lmi = hinfsyn_lmi(P, 1, 1, options=HinfLmiOptions(gamma_rtol=1e-3))
     assert isinstance(lmi, HinfSynthesisResult)
     g_ric = ric.gamma_lmi
     # LMI optimum within the bisection tolerance of the Riccati optimum
@@ -158,12 +158,12 @@ def test_shift_imaginary_axis_modes_moves_only_critical_eigenvalues():
 def test_direct_reconstruction_matches_congruence_form(rtac_result):
     # (3.5.4) solved as written (X_cl form) gives an equally verified controller
     P, s, r = rtac_result
-    rd = hinfsyn_lmi(P, s["n_y"], s["n_u"], reconstruction="direct")
+    rd = hinfsyn_lmi(P, s["n_y"], s["n_u"], options=HinfLmiOptions(reconstruction="direct"))
     assert rd.order == 6
     assert rd.gamma == pytest.approx(r.gamma, rel=1e-9)
     assert rd.verified_norm <= rd.gamma * (1 + 1e-6)
     Pr = regular_plant(0)
-    rr = hinfsyn_lmi(Pr, 1, 1, reconstruction="direct")
+    rr = hinfsyn_lmi(Pr, 1, 1, options=HinfLmiOptions(reconstruction="direct"))
     assert rr.verified_norm <= rr.gamma * (1 + 1e-6)
 
 
@@ -181,9 +181,9 @@ def test_manipulator_other_configuration():
 def test_clarabel_without_faer_falls_back_to_default_linear_solver(monkeypatch):
     """A Clarabel build that rejects direct_solve_method='faer' is retried with QDLDL."""
     import cvxpy as cp
-    import lmicontrol.synthesis.hinf_lmi as hinf_module
-    opts = dict(hinf_module._SOLVER_OPTS["CLARABEL"], direct_solve_method="no-such-linear-solver")
-    monkeypatch.setitem(hinf_module._SOLVER_OPTS, "CLARABEL", opts)
+    from lmicontrol.lmi import DEFAULT_SOLVER_OPTIONS
+    solver_options = {**DEFAULT_SOLVER_OPTIONS,
+                      "CLARABEL": dict(DEFAULT_SOLVER_OPTIONS["CLARABEL"], direct_solve_method="no-such-linear-solver")}
     calls = []
     real_solve = cp.Problem.solve
 
@@ -193,7 +193,7 @@ def test_clarabel_without_faer_falls_back_to_default_linear_solver(monkeypatch):
 
     monkeypatch.setattr(cp.Problem, "solve", recording_solve)
     P = regular_plant(0)
-    res = hinfsyn_lmi(P, 1, 1)
+    res = hinfsyn_lmi(P, 1, 1, options=HinfLmiOptions().with_solver(options=solver_options))
     assert res.gamma_lmi == pytest.approx(hinfsyn_riccati(P, 1, 1).gamma_lmi, rel=2e-3)
     # every solve was first tried with the rejected setting, then without it
     assert calls[0::2] == ["no-such-linear-solver"] * (len(calls) // 2)

@@ -11,6 +11,11 @@ from lmicontrol.synthesis.lft_gain_scheduling import (LFTSynthesisOptions, lft_g
                                                       verify_gain_scheduled)
 
 
+def lft_options(n_random=200, seed=0, **fields):
+    """LFTSynthesisOptions with ``n_random`` random frozen points and ``seed`` in the verification."""
+    return LFTSynthesisOptions(**fields).with_verify(n_points=n_random, seed=seed)
+
+
 # -- a small, well-conditioned LPV problem ------------------------------------------------
 def _spring_lft():
     """Mass-spring-damper with stiffness k in [1, 4] (one scalar block).
@@ -37,7 +42,7 @@ def spring():
 
 @pytest.fixture(scope="module")
 def spring_unit(spring):
-    return lft_gain_scheduled_hinf(spring.plant, spring.block_sizes, 1, 1, scaling_form="unit")
+    return lft_gain_scheduled_hinf(spring.plant, spring.block_sizes, 1, 1, options=lft_options(scaling_form="unit"))
 
 
 def test_spring_synthesis_verified(spring, spring_unit):
@@ -56,7 +61,7 @@ def test_spring_synthesis_verified(spring, spring_unit):
 def test_spring_gain_scheduled_gamma_bounded_below_by_frozen_lti(spring, spring_unit):
     """A gain-scheduled level can never beat the LTI optimum at a frozen parameter."""
     for k in (1.0, 2.5, 4.0):
-        lti = lft_gain_scheduled_hinf(spring.frozen([k]), [], 1, 1, n_random=0)
+        lti = lft_gain_scheduled_hinf(spring.frozen([k]), [], 1, 1, options=lft_options(n_random=0))
         assert spring_unit.gamma_lmi >= lti.gamma_lmi * (1 - 2e-3)
     # and the scheduled controller does better at k = 4 than the worst frozen level requires
     assert spring_unit.frozen_worst_norm >= lti.gamma_lmi * (1 - 1e-3)
@@ -64,8 +69,7 @@ def test_spring_gain_scheduled_gamma_bounded_below_by_frozen_lti(spring, spring_
 
 def test_spring_thesis_form_is_more_conservative(spring, spring_unit):
     """(4.3.9)-(4.3.12) as printed certify ||Theta|| <= 1/gamma: larger set, larger gamma (< 1)."""
-    res = lft_gain_scheduled_hinf(spring.plant, spring.block_sizes, 1, 1, scaling_form="thesis",
-                                  n_random=50)
+    res = lft_gain_scheduled_hinf(spring.plant, spring.block_sizes, 1, 1, options=lft_options(scaling_form="thesis", n_random=50))
     assert res.gamma_lmi == pytest.approx(0.3174, rel=0.01)       # measured
     assert res.gamma_lmi > spring_unit.gamma_lmi
     assert res.info["certified_theta_radius"] == pytest.approx(1 / res.gamma)
@@ -113,8 +117,7 @@ def test_no_scheduling_reduces_to_lti_hinf():
 # -- failures are errors -------------------------------------------------------------------
 def test_infeasible_gamma_raises(spring):
     with pytest.raises(InfeasibleError, match=r"infeasible at gamma = 0\.1"):
-        lft_gain_scheduled_hinf(spring.plant, spring.block_sizes, 1, 1, gamma=0.1,
-                                scaling_form="unit")
+        lft_gain_scheduled_hinf(spring.plant, spring.block_sizes, 1, 1, gamma=0.1, options=lft_options(scaling_form="unit"))
 
 
 def test_verification_rejects_bad_controller(spring):
@@ -166,8 +169,7 @@ def test_gamma_ladder_skips_a_failing_rung(spring, spring_unit, monkeypatch):
     """First rung fails the frozen check -> skipped, recorded; second rung returned, third not tried."""
     g_lmi = spring_unit.gamma_lmi
     calls = _failing_below(monkeypatch, "verify_gain_scheduled", 1.2 * g_lmi, VerificationError)
-    res = lft_gain_scheduled_hinf(spring.plant, spring.block_sizes, 1, 1, scaling_form="unit",
-                                  gamma_ladder=(1.1, 1.25, 2.0), n_random=20)
+    res = lft_gain_scheduled_hinf(spring.plant, spring.block_sizes, 1, 1, options=lft_options(scaling_form="unit", gamma_ladder=(1.1, 1.25, 2.0), n_random=20))
     assert res.gamma_lmi == pytest.approx(g_lmi, rel=1e-9)
     assert res.gamma == pytest.approx(1.25 * g_lmi, rel=1e-12)
     assert calls == pytest.approx([1.1 * g_lmi, 1.25 * g_lmi], rel=1e-12)
@@ -183,8 +185,7 @@ def test_gamma_ladder_skips_a_failing_rung(spring, spring_unit, monkeypatch):
 def test_gamma_ladder_reconstruction_failure_is_skipped(spring, spring_unit, monkeypatch):
     g_lmi = spring_unit.gamma_lmi
     _failing_below(monkeypatch, "_reconstruct", 1.2 * g_lmi, gs.SolverError)
-    res = lft_gain_scheduled_hinf(spring.plant, spring.block_sizes, 1, 1, scaling_form="unit",
-                                  gamma_ladder=(1.1, 1.5), n_random=20)
+    res = lft_gain_scheduled_hinf(spring.plant, spring.block_sizes, 1, 1, options=lft_options(scaling_form="unit", gamma_ladder=(1.1, 1.5), n_random=20))
     assert [a["outcome"] for a in res.info["gamma_ladder"]] == ["reconstruction_failed", "passed"]
     assert res.gamma == pytest.approx(1.5 * g_lmi, rel=1e-12)
 
@@ -194,20 +195,17 @@ def test_gamma_ladder_exhausted_raises_listing_every_attempt(spring, spring_unit
     g_lmi = spring_unit.gamma_lmi
     _failing_below(monkeypatch, "verify_gain_scheduled", 10 * g_lmi, VerificationError)
     with pytest.raises(VerificationError, match=r"factor 1\.1 .*verification_failed.*factor 3 ") as exc:
-        lft_gain_scheduled_hinf(spring.plant, spring.block_sizes, 1, 1, scaling_form="unit",
-                                gamma_ladder=(1.1, 3.0), n_random=5)
+        lft_gain_scheduled_hinf(spring.plant, spring.block_sizes, 1, 1, options=lft_options(scaling_form="unit", gamma_ladder=(1.1, 3.0), n_random=5))
     assert [a["outcome"] for a in exc.value.info["gamma_ladder"]] == ["verification_failed"] * 2
     monkeypatch.undo()
     _failing_below(monkeypatch, "_reconstruct", 10 * g_lmi, SolverError)
     with pytest.raises(SolverError, match=r"no rung of gamma_ladder \(1\.1,\)"):
-        lft_gain_scheduled_hinf(spring.plant, spring.block_sizes, 1, 1, scaling_form="unit",
-                                gamma_ladder=(1.1,), n_random=5)
+        lft_gain_scheduled_hinf(spring.plant, spring.block_sizes, 1, 1, options=lft_options(scaling_form="unit", gamma_ladder=(1.1,), n_random=5))
 
 
 def test_gamma_ladder_rung_equals_backoff(spring, spring_unit):
     """A ladder (1.1,) builds exactly the controller of gamma_backoff = 1.1 (default, no ladder)."""
-    res = lft_gain_scheduled_hinf(spring.plant, spring.block_sizes, 1, 1, scaling_form="unit",
-                                  gamma_ladder=[1.1])
+    res = lft_gain_scheduled_hinf(spring.plant, spring.block_sizes, 1, 1, options=lft_options(scaling_form="unit", gamma_ladder=[1.1]))
     assert res.gamma == spring_unit.gamma
     assert res.frozen_worst_norm == pytest.approx(spring_unit.frozen_worst_norm, rel=1e-9)
     np.testing.assert_allclose(np.asarray(res.controller.D), np.asarray(spring_unit.controller.D),
@@ -218,7 +216,7 @@ def test_gamma_ladder_rung_equals_backoff(spring, spring_unit):
 def test_gamma_ladder_needs_free_gamma(spring):
     from lmicontrol.errors import ConfigError
     with pytest.raises(ConfigError, match="gamma_ladder"):
-        lft_gain_scheduled_hinf(spring.plant, spring.block_sizes, 1, 1, gamma=1.0, gamma_ladder=(1.5,))
+        lft_gain_scheduled_hinf(spring.plant, spring.block_sizes, 1, 1, gamma=1.0, options=lft_options(gamma_ladder=(1.5,)))
 
 
 # -- missile (chapter 7) ---------------------------------------------------------------------
@@ -228,13 +226,7 @@ def missile():
 
 
 def _missile_gamma_lmi(dp, **options):
-    opt = LFTSynthesisOptions(**options)
-    A, B, C, D = (np.asarray(M, float) for M in (dp.plant.A, dp.plant.B, dp.plant.C, dp.plant.D))
-    w = float(opt.frequency_scale)
-    Ps = control.ss(A / w, B / np.sqrt(w), C / np.sqrt(w), D)
-    parts = gs.partition_lft_plant(Ps, dp.block_sizes, dp.nmeas, dp.ncon)
-    lmis = gs._CharacterizationLMIs(parts, dp.block_sizes, opt)
-    return gs._minimize_gamma(lmis, opt, {"bisection": []})
+    return gs.lft_lmi_gamma(dp.plant, dp.block_sizes, dp.nmeas, dp.ncon, LFTSynthesisOptions(**options))
 
 
 def test_missile_lmi_step_gamma(missile):
@@ -252,8 +244,7 @@ def test_missile_lmi_step_gamma(missile):
 
 @pytest.fixture(scope="module")
 def missile_result(missile):
-    return lft_gain_scheduled_hinf(missile.plant, missile.block_sizes, missile.nmeas, missile.ncon,
-                                   **missile.info["recommended_options"])
+    return lft_gain_scheduled_hinf(missile.plant, missile.block_sizes, missile.nmeas, missile.ncon, options=lft_options(**missile.info["recommended_options"]))
 
 
 def test_missile_full_synthesis(missile_result):
@@ -298,13 +289,11 @@ def test_rtac_thesis_form_certificate_does_not_cover_box():
 
     dp = rtac_lft_plant()
     with pytest.raises(VerificationError, match=r"frozen theta = \[-1\.0, -1\.0\]"):
-        lft_gain_scheduled_hinf(dp.plant, dp.block_sizes, dp.nmeas, dp.ncon, scaling_form="thesis",
-                                gamma_backoff=1.5, n_random=20)
+        lft_gain_scheduled_hinf(dp.plant, dp.block_sizes, dp.nmeas, dp.ncon, options=lft_options(scaling_form="thesis", gamma_backoff=1.5, n_random=20))
 
 
 def test_io_scaling_leaves_the_problem_unchanged(spring, spring_unit):
     """Control/measurement/theta-channel scalings are undone on the controller."""
-    res = lft_gain_scheduled_hinf(spring.plant, spring.block_sizes, 1, 1, scaling_form="unit",
-                                  io_scaling=True, n_random=50)
+    res = lft_gain_scheduled_hinf(spring.plant, spring.block_sizes, 1, 1, options=lft_options(scaling_form="unit", io_scaling=True, n_random=50))
     assert res.gamma_lmi == pytest.approx(spring_unit.gamma_lmi, rel=5e-3)
     assert res.frozen_worst_norm <= res.gamma * (1 + 1e-6)

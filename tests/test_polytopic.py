@@ -24,6 +24,13 @@ from lmicontrol.synthesis.polytopic import (
     PolytopicPlant, box_corners, descriptor_closed_loop_vertices, descriptor_to_polytopic, parameter_box,
     polytopic_coordinates, polytopic_hinf, polytopic_plant_from_affine)
 from random_plants import regular_plant
+from lmicontrol.synthesis.polytopic import PolytopicOptions
+from lmicontrol.synthesis.hinf_lmi import HinfLmiOptions
+
+
+def polytopic_options(n_verify=20, seed=0, **fields):
+    """PolytopicOptions with ``n_verify`` random frozen points and ``seed`` in the verification."""
+    return PolytopicOptions(**fields).with_verify(n_points=n_verify, seed=seed)
 
 
 # ----------------------------------------------------------------------------- plants
@@ -49,7 +56,7 @@ def affine_plant(seed=1, bounds=(0.5, 0.3)):
 def affine_result():
     system = affine_plant()
     plant = polytopic_plant_from_affine(system, 1, 1)
-    return system, plant, polytopic_hinf(plant, n_verify=20, seed=0)
+    return system, plant, polytopic_hinf(plant, options=polytopic_options(n_verify=20, seed=0))
 
 
 # ----------------------------------------------------------------------------- polytopic coordinates
@@ -104,7 +111,7 @@ def test_plant_checks():
 def test_single_vertex_matches_lti_kernel_and_riccati():
     S0, n = regular_plant_matrix(1)
     P = control.ss(S0[:n, :n], S0[:n, n:], S0[n:, :n], S0[n:, n:])
-    res = polytopic_hinf([P], 1, 1, n_verify=0)
+    res = polytopic_hinf([P], 1, 1, options=polytopic_options(n_verify=0))
     ref = hinfsyn_lmi(P, 1, 1)
     assert res.gamma_lmi == pytest.approx(ref.gamma_lmi, rel=2e-3)
     gamma_riccati = control.hinfsyn(P, 1, 1)[2]
@@ -126,7 +133,7 @@ def test_two_parameter_polytope_bound_at_fresh_points(affine_result):
         assert np.max(np.linalg.eigvals(cl.A).real) < 0
         assert hinf_norm(cl)[0] <= res.gamma * (1 + 1e-6)
     # necessary condition: no common controller beats the worst vertex's LTI optimum
-    worst_vertex = max(hinfsyn_lmi(P, 1, 1, rs_balancing=False, gamma_rtol=1e-2).gamma_lmi
+    worst_vertex = max(hinfsyn_lmi(P, 1, 1, options=HinfLmiOptions(rs_balancing=False, gamma_rtol=1e-2)).gamma_lmi
                        for P in plant.vertices)
     assert res.gamma_lmi >= worst_vertex * (1 - 1e-2)
     with pytest.raises(ConfigError, match="outside the box"):
@@ -136,7 +143,7 @@ def test_two_parameter_polytope_bound_at_fresh_points(affine_result):
 def test_fixed_gamma_below_vertex_optimum_is_infeasible(affine_result):
     _, plant, res = affine_result
     with pytest.raises(InfeasibleError, match="no common"):
-        polytopic_hinf(plant, gamma=0.5 * res.gamma_lmi, n_verify=0)
+        polytopic_hinf(plant, gamma=0.5 * res.gamma_lmi, options=polytopic_options(n_verify=0))
 
 
 def test_scheduled_closed_loop_is_quadratically_stable(affine_result):
@@ -211,29 +218,33 @@ def test_manipulator_two_vertex_lmis_certified_and_controller_verified():
     """Regression: two vertices of the 5.4.3 problem used to stop Clarabel with NumericalError at its
     first iteration (kernel settings); with dynamic regularization off they give certified points.
 
-    Independent checks: each vertex LMI is re-evaluated by a *single-vertex* LTI instance
-    (``_RSLmis`` of ``hinf_lmi``), and the controllers built at a fixed gamma are checked on the
-    true descriptor plant (frozen E(p)^-1 A(p)) at both vertices and on the segment between them
-    with SLICOT's H-infinity norm.
+    Independent checks: each vertex LMI is re-evaluated by a *single-vertex* LTI instance of
+    ``RSLmis``, and the controllers built at a fixed gamma are checked on the true descriptor plant
+    (frozen E(p)^-1 A(p)) at both vertices and on the segment between them with SLICOT's
+    H-infinity norm.
     """
-    from lmicontrol.synthesis.hinf_lmi import _Scaled, _balance_states
-    from lmicontrol.synthesis.polytopic import _PolytopicRSLmis, manipulator_polytopic_problem
+    from lmicontrol.lmi import SolverPolicy
+    from lmicontrol.synthesis.rs_lmis import RSLmis, ScaledPlant, VertexData, balance_states
+    from lmicontrol.synthesis.polytopic import manipulator_polytopic_problem
     system, nmeas, ncon = manipulator_polytopic_problem()
     plant, report = descriptor_to_polytopic(system, nmeas, ncon, n_check=20)
     corners = box_corners(system.box)
     idx = [0, 1]                               # p = (-1.2, -6, -6) and (-1.2, -6, +6)
     parts = [plant.parts[i] for i in idx]
-    t = _balance_states(parts[0]["A"], np.hstack([parts[0]["B1"], parts[0]["B2"]]),
-                        np.vstack([parts[0]["C1"], parts[0]["C2"]]))
-    scs = [_Scaled(q, t, True) for q in parts]
-    lmis = _PolytopicRSLmis(scs, 1e7, 1e-8)
-    ok, R, S, rec = lmis.feasible(10.0, "CLARABEL")
+    t = balance_states(parts[0]["A"], np.hstack([parts[0]["B1"], parts[0]["B2"]]),
+                       np.vstack([parts[0]["C1"], parts[0]["C2"]]))
+    scs = [ScaledPlant(q, t, True) for q in parts]
+    NR, NS = scs[0].null_spaces()
+    lmis = RSLmis([VertexData.from_scaled(sc, NR, NS) for sc in scs], 1e7, 1e-8,
+                  PolytopicOptions().vertex_policy())
+    ok, R, S, rec = lmis.feasible(10.0)
     assert ok, rec
     for sc in scs:                              # single-vertex certificate, computed independently
-        eR, eS, eC = sc.lmis(1e7, 1e-8).check(R, S, 10.0)
+        single = RSLmis([VertexData.from_scaled(sc, *sc.null_spaces())], 1e7, 1e-8, SolverPolicy())
+        eR, eS, eC = single.check(R, S, 10.0)
         assert eR < 0 and eS < 0 and eC < 0
     sub = PolytopicPlant([plant.vertices[i] for i in idx], nmeas, ncon)
-    res = polytopic_hinf(sub, gamma=20.0, n_verify=0)
+    res = polytopic_hinf(sub, gamma=20.0, options=polytopic_options(n_verify=0))
     for lam in (0.0, 0.3, 0.7, 1.0):
         p = (1 - lam) * corners[idx[0]] + lam * corners[idx[1]]
         K = res.controller_at_weights([1 - lam, lam])

@@ -28,6 +28,12 @@ from lmicontrol.lpv_plants import rtac_lft_plant
 from lmicontrol.models.rtac import RTACParameters
 from lmicontrol.synthesis import lft_gain_scheduling as gs
 from lmicontrol.synthesis.lft_gain_scheduling import LFTSynthesisOptions, lft_gain_scheduled_hinf
+from lmicontrol.synthesis.lft_gain_scheduling import LFTSynthesisOptions
+
+
+def lft_options(n_random=200, seed=0, **fields):
+    """LFTSynthesisOptions with ``n_random`` random frozen points and ``seed`` in the verification."""
+    return LFTSynthesisOptions(**fields).with_verify(n_points=n_random, seed=seed)
 
 CONFIG = Path(__file__).resolve().parents[1] / "config" / "config.yaml"
 # The options of config/config.yaml designs/rtac_gs/synthesis (checked below) + the pipeline seed.
@@ -43,8 +49,7 @@ def rtac():
 
 @pytest.fixture(scope="module")
 def rtac_result(rtac):
-    return lft_gain_scheduled_hinf(rtac.plant, rtac.block_sizes, rtac.nmeas, rtac.ncon, seed=SEED,
-                                   **RTAC_GS_OPTIONS)
+    return lft_gain_scheduled_hinf(rtac.plant, rtac.block_sizes, rtac.nmeas, rtac.ncon, options=lft_options(seed=SEED, **RTAC_GS_OPTIONS))
 
 
 def _omega0():
@@ -101,19 +106,16 @@ def test_radius_bound_and_thesis_form_gamma(rtac):
     rho_star = 0.55 * w0 / (20 + 0.45 * w0)
     assert rho_star == pytest.approx(0.2479, abs=1e-3)
     opt = LFTSynthesisOptions(scaling_form="thesis")
-    parts = gs.partition_lft_plant(rtac.plant, rtac.block_sizes, rtac.nmeas, rtac.ncon)
-    lmis = gs._CharacterizationLMIs(parts, rtac.block_sizes, opt)
-    g = gs._minimize_gamma(lmis, opt, {"bisection": []})
+    g = gs.lft_lmi_gamma(rtac.plant, rtac.block_sizes, rtac.nmeas, rtac.ncon, opt)
     assert g > 1.0 / rho_star
     assert g == pytest.approx(4.45, rel=0.01)
-    ok, _, _ = lmis.solve(2.9, minimize_kappa=False)
+    ok = gs.lft_lmis_feasible(rtac.plant, rtac.block_sizes, rtac.nmeas, rtac.ncon, 2.9, opt)
     assert not ok                                                   # the thesis's level
 
 
 def test_unit_form_reports_infeasible(rtac):
     with pytest.raises(InfeasibleError):
-        lft_gain_scheduled_hinf(rtac.plant, rtac.block_sizes, rtac.nmeas, rtac.ncon,
-                                scaling_form="unit", n_random=0)
+        lft_gain_scheduled_hinf(rtac.plant, rtac.block_sizes, rtac.nmeas, rtac.ncon, options=lft_options(scaling_form="unit", n_random=0))
 
 
 def test_pipeline_controller_chosen_by_the_gamma_ladder(rtac, rtac_result):
@@ -171,15 +173,14 @@ def test_passing_levels_are_not_a_band(rtac):
     """
     opts = {k: v for k, v in RTAC_GS_OPTIONS.items() if k != "gamma_ladder"}
     with pytest.raises(VerificationError, match=r"theta = \[-1\.0, 1\.0\].*not internally stable"):
-        lft_gain_scheduled_hinf(rtac.plant, rtac.block_sizes, rtac.nmeas, rtac.ncon, seed=SEED,
-                                gamma=7.0, **opts)
+        lft_gain_scheduled_hinf(rtac.plant, rtac.block_sizes, rtac.nmeas, rtac.ncon, gamma=7.0, options=lft_options(seed=SEED, **opts))
 
 
 def test_exhausted_ladder_reports_every_rung(rtac):
     """A ladder of the two failing rungs only: VerificationError naming both attempts."""
     opts = {**RTAC_GS_OPTIONS, "gamma_ladder": (1.1, 1.25)}
     with pytest.raises(VerificationError, match=r"factor 1\.1 \(gamma 4\.89.*factor 1\.25 \(gamma 5\.56") as exc:
-        lft_gain_scheduled_hinf(rtac.plant, rtac.block_sizes, rtac.nmeas, rtac.ncon, seed=SEED, **opts)
+        lft_gain_scheduled_hinf(rtac.plant, rtac.block_sizes, rtac.nmeas, rtac.ncon, options=lft_options(seed=SEED, **opts))
     assert len(exc.value.info["gamma_ladder"]) == 2
 
 
@@ -199,8 +200,7 @@ def test_single_noise_on_theta_also_verified():
     Measured: rungs 1.1-3 fail (unstable at p1 = 0.1, or norm > gamma at 1.5), 4 passes.
     """
     dp = rtac_lft_plant(noise="theta")
-    res = lft_gain_scheduled_hinf(dp.plant, dp.block_sizes, dp.nmeas, dp.ncon, seed=SEED,
-                                  **RTAC_GS_OPTIONS)
+    res = lft_gain_scheduled_hinf(dp.plant, dp.block_sizes, dp.nmeas, dp.ncon, options=lft_options(seed=SEED, **RTAC_GS_OPTIONS))
     assert res.gamma_lmi == pytest.approx(4.45, rel=0.01)
     assert res.info["gamma_ladder_factor"] == 4.0
     assert [a["outcome"] for a in res.info["gamma_ladder"]] == ["verification_failed"] * 6 + ["passed"]

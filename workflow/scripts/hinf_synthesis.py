@@ -3,12 +3,13 @@ import logging
 
 from lmicontrol.pipeline import setup_script
 from lmicontrol.io import read_statespace, write_statespace, write_mat, write_json
-from lmicontrol.synthesis.hinf_lmi import hinfsyn_lmi
+from lmicontrol.synthesis.hinf_lmi import HinfLmiOptions, hinfsyn_lmi
 
 setup_script(snakemake)
 log = logging.getLogger("lmicontrol.hinf_synthesis")
 plant, meta = read_statespace(snakemake.input.plant)
-result = hinfsyn_lmi(plant, nmeas=meta["n_y"], ncon=meta["n_u"], **snakemake.params.options)
+result = hinfsyn_lmi(plant, nmeas=meta["n_y"], ncon=meta["n_u"],
+                     options=HinfLmiOptions.from_config(snakemake.params.options))
 verification = result.info.get("verification", {})
 log.info("gamma %.6g (LMI %.6g), order %d, verified norm %.6g", result.gamma, result.gamma_lmi,
          result.order, result.verified_norm)

@@ -1,16 +1,18 @@
 """LFT gain-scheduled synthesis (section 4.3) of a cached LFT plant; writes the verified controller."""
 import logging
+from dataclasses import replace
 
 from lmicontrol.pipeline import setup_script
 from lmicontrol.io import read_statespace, write_statespace, write_mat, write_json
-from lmicontrol.synthesis.lft_gain_scheduling import lft_gain_scheduled_hinf
+from lmicontrol.synthesis.lft_gain_scheduling import LFTSynthesisOptions, lft_gain_scheduled_hinf
 
 setup_script(snakemake)
 log = logging.getLogger("lmicontrol.lft_synthesis")
 plant, meta = read_statespace(snakemake.input.plant)
-options = dict(snakemake.params.options)
-options.setdefault("seed", snakemake.params.seed)
-result = lft_gain_scheduled_hinf(plant, meta["block_sizes"], meta["nmeas"], meta["ncon"], **options)
+options = LFTSynthesisOptions.from_config(snakemake.params.options)
+if "seed" not in snakemake.params.options.get("verify", {}):
+    options = replace(options, verify=replace(options.verify, seed=snakemake.params.seed))
+result = lft_gain_scheduled_hinf(plant, meta["block_sizes"], meta["nmeas"], meta["ncon"], options=options)
 log.info("gamma %.6g (LMI %.6g), order %d, frozen worst norm %.6g over %d points", result.gamma,
          result.gamma_lmi, result.order, result.frozen_worst_norm, result.frozen_points)
 convention = ("u = F_l(K, Theta) y (positive feedback); K inputs [y, theta-channel], "

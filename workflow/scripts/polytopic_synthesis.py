@@ -6,19 +6,22 @@ loop on the true descriptor plant is stable with norm <= gamma.
 """
 import json
 import logging
+from dataclasses import replace
 
 import numpy as np
 
 from lmicontrol.io import read_affine_system, write_json, write_mat, write_npz
 from lmicontrol.pipeline import setup_script
-from lmicontrol.synthesis.polytopic import box_corners, descriptor_to_polytopic, polytopic_hinf
+from lmicontrol.synthesis.polytopic import PolytopicOptions, box_corners, descriptor_to_polytopic, polytopic_hinf
 
 setup_script(snakemake)
 log = logging.getLogger("lmicontrol.polytopic_synthesis")
 system, meta = read_affine_system(snakemake.input.plant)
 plant, cover = descriptor_to_polytopic(system, meta["nmeas"], meta["ncon"])
-options = dict(snakemake.params.options)
-result = polytopic_hinf(plant, frozen_plant=cover.frozen_plant, seed=snakemake.params.seed, **options)
+options = PolytopicOptions.from_config(snakemake.params.options)
+if "seed" not in snakemake.params.options.get("verify", {}):
+    options = replace(options, verify=replace(options.verify, seed=snakemake.params.seed))
+result = polytopic_hinf(plant, frozen_plant=cover.frozen_plant, options=options)
 log.info("gamma %.6g (LMI %.6g), order %d, worst verified norm %.6g over %d points", result.gamma,
          result.gamma_lmi, result.order, result.max_verified_norm, len(result.verification))
 Ks = result.vertex_controllers

@@ -86,6 +86,7 @@ import control
 import cvxpy as cp
 
 from ..errors import ConfigError, SolverError
+from ..lmi import SolverPolicy, solve_sdp
 
 __all__ = [
     "Block", "BlockStructure", "MuBounds", "mu_bounds", "mu_upper_bound", "mu_lower_bound",
@@ -557,11 +558,8 @@ class _UpperLmi:
             0.5 * (XR + XR.T) >> I, 0.5 * (XR + XR.T) << cap * I])
 
     def solve(self, beta):
-        from ..synthesis.hinf_lmi import _run_solver
         self.beta2.value = float(beta) ** 2
-        try:
-            _run_solver(self.prob, "CLARABEL")
-        except cp.error.SolverError:
+        if solve_sdp(self.prob, SolverPolicy("CLARABEL")).failed:
             return None
         if self.y.value is None:
             return None

@@ -27,13 +27,48 @@ kernels)::
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 import control
 
 from ..errors import VerificationError
 from .norms import hamiltonian_matrix, hinf_norm, hinf_norm_hamiltonian, spectral_abscissa
 
-__all__ = ["closed_loop", "verify_controller", "partition_plant", "frequency_sweep_norm"]
+__all__ = ["closed_loop", "verify_controller", "partition_plant", "frequency_sweep_norm", "VerifyOptions"]
+
+
+@dataclass(frozen=True)
+class VerifyOptions:
+    """How a synthesis kernel checks its controller before returning it.
+
+    Attributes
+    ----------
+    rtol : float
+        The verified closed-loop norm may exceed the claimed gamma by this
+        relative amount (solver and norm-computation round-off).
+    crosscheck : bool or {"corners", "all", "none"}
+        Second norm computation (Hamiltonian bisection) besides SLICOT AB13DD:
+        on or off (LTI), or where on a parameter box (scheduled controllers).
+    n_points : int
+        Seeded random frozen parameter points checked besides the vertices or
+        corners (scheduled controllers only).
+    seed : int
+        Seed of ``numpy.random.default_rng`` for those points.
+    """
+
+    rtol: float = 1e-6
+    crosscheck: bool | str = True
+    n_points: int = 0
+    seed: int = 0
+
+    def __post_init__(self):
+        if not self.rtol >= 0:
+            raise ValueError(f"VerifyOptions: rtol must be >= 0, got {self.rtol}")
+        if isinstance(self.crosscheck, str) and self.crosscheck not in ("corners", "all", "none"):
+            raise ValueError("VerifyOptions: crosscheck must be a bool or 'corners', 'all', 'none'")
+        if int(self.n_points) != self.n_points or self.n_points < 0:
+            raise ValueError(f"VerifyOptions: n_points must be a non-negative integer, got {self.n_points}")
 
 
 def partition_plant(P, nmeas: int, ncon: int):

@@ -72,8 +72,7 @@ from __future__ import annotations
 import logging
 import math
 import time
-import warnings
-from dataclasses import dataclass, field, asdict
+from dataclasses import dataclass, field, asdict, replace
 
 import numpy as np
 import scipy.linalg as sla
@@ -82,9 +81,12 @@ import cvxpy as cp
 
 from ..errors import ConfigError, InfeasibleError, SolverError, VerificationError
 from ..lft import theta_matrix, upper_lft, lower_lft
-from .lmi_tools import controller_from_transformed, explicit_projection_solution
+from ..lmi import SolverPolicy, blkdiag, explicit_projection_solution, solve_sdp, sym
+from ..options import KernelOptionsMixin, options_from_mapping
+from ..analysis.verify import VerifyOptions, verify_controller
+from .rs_lmis import controller_from_transformed
 
-__all__ = ["LFTSynthesisOptions", "LFTGainScheduledResult", "lft_gain_scheduled_hinf",
+__all__ = ["LFTSynthesisOptions", "LFTGainScheduledResult", "lft_gain_scheduled_hinf", "lft_lmi_gamma", "lft_lmis_feasible",
            "partition_lft_plant", "verify_gain_scheduled"]
 
 _log = logging.getLogger(__name__)
@@ -93,8 +95,12 @@ _log = logging.getLogger(__name__)
 # --------------------------------------------------------------------------------------
 # Options and result
 # --------------------------------------------------------------------------------------
+# statuses after which an LFT solve is not retried with the fallback solver
+_LFT_USABLE = ("optimal", "optimal_inaccurate", "infeasible", "unbounded")
+
+
 @dataclass
-class LFTSynthesisOptions:
+class LFTSynthesisOptions(KernelOptionsMixin):
     """Options of :func:`lft_gain_scheduled_hinf`.
 
     Attributes
@@ -140,11 +146,8 @@ class LFTSynthesisOptions:
     frequency_scale : float or "auto"
         ``omega_s`` of the time scaling ``s -> s / omega_s`` (1: none).  ``"auto"``
         takes the geometric mean of the smallest and largest nonzero eigenvalue
-        moduli of ``A``.  Missile (measured): succeeds for 100, 150, 200, 300;
-        fails for 1, "auto" (~47), 30, 50, 70 and 1000.  RTAC (thesis form,
-        prescribed gamma = 10): 10, 15, 20 give a controller that passes the frozen
-        check on the box of Table 6.2; 1, 5, 8, 12 do not
-        (``benchmarks/lft_results.md``).
+        moduli of ``A``.  Which values work for the case studies is recorded in
+        ``benchmarks/lft_results.md``.
     io_scaling : bool
         Diagonal scaling of controls, measurements and theta channels before
         the LMIs (:func:`_io_scaled_plant`), undone on the controller.
@@ -154,8 +157,7 @@ class LFTSynthesisOptions:
     kappa_max : float
         Hard bound ``R, S, L3, J3 <= kappa_max I`` in every solve, bisection
         included (keeps the SDPs bounded).  ``gamma_lmi`` depends on it when the
-        infimum needs unbounded ``R, S`` (missile: 0.309 at 1e9, 0.303 at 1e6,
-        ~0.5 at 1e4 -- the solver is less reliable at 1e9).
+        infimum needs unbounded ``R, S``.
     reconstruction_split : float
         ``(R, S, L3, J3)`` for the reconstruction are computed at
         ``gamma_rs = gamma / gamma_backoff ** reconstruction_split`` and the
@@ -203,8 +205,8 @@ class LFTSynthesisOptions:
         the same bounded-real LMI after the congruence with
         ``[[R, I], [M^T, 0]]``, affine in transformed controller data and free of
         ``X_cl`` (whose condition number grows like ``||R|| ||S||``); see
-        :func:`_reconstruct_congruence`.  Measured on the missile: ``"congruence"``
-        fails there, ``"x_cl"`` works (``benchmarks/lft_results.md``).
+        :func:`_reconstruct_congruence` (which form works for the case studies:
+        ``benchmarks/lft_results.md``).
     scaling_completion : {"balanced", "identity"}
         Choice of ``L1, L2`` in (4.3.18), see :func:`_scaling_L`.
     theta_scaling_bound : float or None
@@ -220,22 +222,17 @@ class LFTSynthesisOptions:
     omega_norm_bound : float or None
         Bound on the (normalized) controller data in the Omega LMI; None (default):
         none -- a bound of 1e6 made the missile's Omega LMI infeasible.
-    solver : str
-        cvxpy solver name (``"CLARABEL"`` or ``"SCS"``).
-    fallback_solver : str or None
-        Tried when ``solver`` raises or returns no solution.  Off by default:
-        on the RTAC data Clarabel fails in the unit form and SCS then takes
-        about a minute and returns points that fail the numpy check (that
-        problem is infeasible: no LFT certificate covers the RTAC box, see
-        :func:`lmicontrol.lpv_plants.rtac_lft_plant`).
-    n_random : int
-        Random frozen Theta for the verification (in addition to the corners).
-    seed : int
-        Seed of the verification RNG.
-    verify_rtol : float
-        Frozen closed-loop norms may exceed gamma by this relative amount.
-    verify_crosscheck : {"corners", "all", "none"}
-        Where the norm is cross-checked by the Hamiltonian method (slower).
+    solver : SolverPolicy
+        How every SDP is solved: cvxpy's default solver options, no fallback
+        solver by default (on the RTAC data Clarabel fails in the unit form and
+        SCS then takes about a minute and returns points that fail the numpy
+        check; that problem is infeasible, no LFT certificate covers the RTAC
+        box).  A prescribed gamma whose solve fails is retried with SCS.
+    verify : VerifyOptions
+        Frozen-parameter verification: ``n_points`` random frozen Theta besides
+        the corners (``seed``), norms may exceed gamma by ``rtol``, the
+        Hamiltonian cross-check at the ``crosscheck`` points ("corners", "all",
+        "none").
     """
 
     scaling_form: str = "thesis"
@@ -264,12 +261,13 @@ class LFTSynthesisOptions:
     omega_congruence: bool = True
     omega_margin_fraction: float = 0.5
     omega_norm_bound: float | None = None
-    solver: str = "CLARABEL"
-    fallback_solver: str | None = None
-    n_random: int = 200
-    seed: int = 0
-    verify_rtol: float = 1e-6
-    verify_crosscheck: str = "corners"
+    solver: SolverPolicy = SolverPolicy(options={}, usable_statuses=_LFT_USABLE)
+    verify: VerifyOptions = VerifyOptions(crosscheck="corners", n_points=200)
+
+    @classmethod
+    def from_config(cls, spec) -> "LFTSynthesisOptions":
+        """Options from a config mapping (``designs/<id>/synthesis``); unknown keys are a ConfigError."""
+        return options_from_mapping(cls, spec)
 
     def __post_init__(self):
         if self.scaling_form not in ("thesis", "unit"):
@@ -284,8 +282,8 @@ class LFTSynthesisOptions:
             raise ConfigError(f"gamma_ladder must be a sequence of numbers: {exc}") from exc
         if not all(math.isfinite(f) and f >= 1.0 for f in self.gamma_ladder):
             raise ConfigError(f"gamma_ladder factors must be finite and >= 1, got {self.gamma_ladder}")
-        if self.verify_crosscheck not in ("corners", "all", "none"):
-            raise ConfigError("verify_crosscheck must be 'corners', 'all' or 'none'")
+        if self.verify.crosscheck not in ("corners", "all", "none"):
+            raise ConfigError("verify.crosscheck must be 'corners', 'all' or 'none'")
         if not (isinstance(self.frequency_scale, str) and self.frequency_scale == "auto"):
             if not float(self.frequency_scale) > 0:
                 raise ConfigError("frequency_scale must be > 0 or 'auto'")
@@ -375,10 +373,6 @@ def partition_lft_plant(P, block_sizes, nmeas: int, ncon: int) -> dict:
 # --------------------------------------------------------------------------------------
 # Helpers
 # --------------------------------------------------------------------------------------
-def _sym(expr):
-    return 0.5 * (expr + expr.T)
-
-
 def _structured_variable(block_sizes, name):
     """Symmetric variable in L_Delta: one full symmetric block per parameter (4.3.12)."""
     blocks = [cp.Variable((ri, ri), symmetric=True, name=f"{name}{i}") for i, ri in enumerate(block_sizes)]
@@ -392,15 +386,6 @@ def _structured_variable(block_sizes, name):
             row.append(Bi if i == j else np.zeros((block_sizes[i], rj)))
         rows.append(row)
     return cp.bmat(rows), blocks
-
-
-def _blkdiag(*mats):
-    """Block diagonal of numpy arrays and/or cvxpy expressions."""
-    sizes = [(m.shape[0], m.shape[1]) for m in mats]
-    rows = []
-    for i, Mi in enumerate(mats):
-        rows.append([Mi if i == j else np.zeros((sizes[i][0], sizes[j][1])) for j in range(len(mats))])
-    return cp.bmat(rows)
 
 
 def _io_scaled_plant(P, block_sizes, nmeas, ncon):
@@ -443,27 +428,10 @@ def _frequency_scale(A, option):
     return float(option)
 
 
-def _solve(problem, solver, fallback=None):
-    """Solve a cvxpy problem; returns its status.
-
-    Inaccuracy warnings are reported through the status.  If ``solver`` fails
-    (raises, or returns no solution), ``fallback`` is tried.
-    """
-    status = "not solved"
-    for name in (solver, fallback):
-        if name is None:
-            continue
-        try:
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore", UserWarning)
-                problem.solve(solver=name)
-            status = problem.status
-        except cp.error.SolverError as exc:
-            status = f"solver_error ({name}): " + str(exc)[:80]
-            continue
-        if status in ("optimal", "optimal_inaccurate", "infeasible", "unbounded"):
-            return status
-    return status
+def _solve(problem, policy):
+    """Solve a cvxpy problem under ``policy``; returns its status (``"solver_error (NAME): ..."`` if it raised)."""
+    rec = solve_sdp(problem, policy)
+    return f"solver_error ({rec.solver}): " + rec.error[:80] if rec.failed else rec.status
 
 
 # --------------------------------------------------------------------------------------
@@ -511,12 +479,12 @@ class _CharacterizationLMIs:
         def scal(Y3, q):  # diag(g_th Y3, g_perf I_q)   -- theta channels, performance channels
             perf = g_perf * np.eye(q) if q else None
             if r and q:
-                return _blkdiag(g_th * Y3, perf)
+                return blkdiag(g_th * Y3, perf)
             return g_th * Y3 if r else perf
 
         def plain(Y3, q):  # diag(Y3, I_q)
             if r and q:
-                return _blkdiag(Y3, np.eye(q))
+                return blkdiag(Y3, np.eye(q))
             return Y3 if r else np.eye(q)
 
         # (4.3.9), generalized: N_R^T [[AR+RA', R C1h', B1h Jin], [C1h R, -Gout(J3), D11h Jin],
@@ -536,13 +504,13 @@ class _CharacterizationLMIs:
         eps, cm = (opt.lmi_margin if margin is None else margin), opt.coupling_margin
         kappa = cp.Variable(nonneg=True, name="kappa")
         cons = [
-            _sym(self.NR.T @ lmi_R @ self.NR) << -eps * np.eye(self.NR.shape[1]),
-            _sym(self.NS.T @ lmi_S @ self.NS) << -eps * np.eye(self.NS.shape[1]),
-            _sym(cp.bmat([[R, beta * np.eye(n)], [beta * np.eye(n), S]])) >> cm * np.eye(2 * n),   # (4.3.11)
+            sym(self.NR.T @ lmi_R @ self.NR) << -eps * np.eye(self.NR.shape[1]),
+            sym(self.NS.T @ lmi_S @ self.NS) << -eps * np.eye(self.NS.shape[1]),
+            sym(cp.bmat([[R, beta * np.eye(n)], [beta * np.eye(n), S]])) >> cm * np.eye(2 * n),   # (4.3.11)
             R << kappa * np.eye(n), S << kappa * np.eye(n), kappa <= opt.kappa_max,
         ]
         if r:
-            cons += [_sym(cp.bmat([[L3, beta * np.eye(r)], [beta * np.eye(r), J3]])) >> cm * np.eye(2 * r),  # (4.3.12)
+            cons += [sym(cp.bmat([[L3, beta * np.eye(r)], [beta * np.eye(r), J3]])) >> cm * np.eye(2 * r),  # (4.3.12)
                      L3 << kappa * np.eye(r), J3 << kappa * np.eye(r)]
             if theta_bound is not None:
                 cons += [L3 << theta_bound * np.eye(r), J3 << theta_bound * np.eye(r)]
@@ -563,7 +531,7 @@ class _CharacterizationLMIs:
         """
         v, cons = self.build(gamma)
         prob = cp.Problem(cp.Minimize(0), cons)
-        status = _solve(prob, self.opt.solver, self.opt.fallback_solver)
+        status = _solve(prob, self.opt.solver)
         if status not in ("optimal", "optimal_inaccurate"):
             return False, None, status
         vals = self._values(v)
@@ -580,7 +548,7 @@ class _CharacterizationLMIs:
         else:
             objective = v_k["kappa"]
         prob_k = cp.Problem(cp.Minimize(objective), cons_k)
-        status_k = _solve(prob_k, self.opt.solver, self.opt.fallback_solver)
+        status_k = _solve(prob_k, self.opt.solver)
         if status_k in ("optimal", "optimal_inaccurate") and v_k["kappa"].value is not None:
             vals_k = self._values(v_k)
             if self.check(vals_k, gamma, strict=True)[0]:
@@ -601,7 +569,7 @@ class _CharacterizationLMIs:
         else:
             cons_t.append(v_t["kappa"] <= self.opt.kappa_relax * vals["kappa"])
         prob_t = cp.Problem(cp.Maximize(t), cons_t)
-        status_t = _solve(prob_t, self.opt.solver, self.opt.fallback_solver)
+        status_t = _solve(prob_t, self.opt.solver)
         if status_t in ("optimal", "optimal_inaccurate") and t.value is not None and t.value > 0:
             vals_t = self._values(v_t)
             if self.check(vals_t, gamma, strict=True)[0]:
@@ -646,8 +614,8 @@ class _CharacterizationLMIs:
         lmi_S = np.block([[A.T @ S + S @ A, S @ self.B1h, self.C1h.T @ Lout],
                           [self.B1h.T @ S, -Gout(L3, m1), self.D11h.T @ Lout],
                           [Lout @ self.C1h, Lout @ self.D11h, -Gout(L3, p1)]])
-        eR = np.linalg.eigvalsh(_sym_np(self.NR.T @ lmi_R @ self.NR)).max()
-        eS = np.linalg.eigvalsh(_sym_np(self.NS.T @ lmi_S @ self.NS)).max()
+        eR = np.linalg.eigvalsh(sym(self.NR.T @ lmi_R @ self.NR)).max()
+        eS = np.linalg.eigvalsh(sym(self.NS.T @ lmi_S @ self.NS)).max()
         eC = -np.linalg.eigvalsh(np.block([[R, np.eye(n)], [np.eye(n), S]])).min()
         eL = -np.linalg.eigvalsh(np.block([[L3, np.eye(r)], [np.eye(r), J3]])).min() if r else -1.0
         # The strict LMIs (4.3.9), (4.3.10) must hold strictly (that is what certifies gamma);
@@ -662,10 +630,6 @@ class _CharacterizationLMIs:
         return bool(ok), float(worst)
 
 
-def _sym_np(M):
-    return 0.5 * (M + M.T)
-
-
 def _balancing_transform(P_c, P_o):
     """``T`` with ``T P_c T^T = T^-T P_o T^-1 = Sigma`` (diagonal), as in balanced realization.
 
@@ -673,8 +637,8 @@ def _balancing_transform(P_c, P_o):
     ``T = Sigma^1/2 U^T Lc^-1``.  Hand-written: scipy/python-control only balance
     Gramians of a given system, not two arbitrary positive definite matrices.
     """
-    Lc = np.linalg.cholesky(_sym_np(P_c))
-    w, U = np.linalg.eigh(_sym_np(Lc.T @ P_o @ Lc))
+    Lc = np.linalg.cholesky(sym(P_c))
+    w, U = np.linalg.eigh(sym(Lc.T @ P_o @ Lc))
     sigma = np.sqrt(np.maximum(w, 1e-300))
     T = (np.sqrt(sigma)[:, None] * U.T) @ np.linalg.inv(Lc)
     return T
@@ -706,8 +670,8 @@ def _rebalanced_plant(P, block_sizes, vals, return_values=False):
         return P_new
     Dinv = np.linalg.inv(Dch)
     new_vals = dict(vals)
-    new_vals.update(R=_sym_np(T @ vals["R"] @ T.T), S=_sym_np(Ti.T @ vals["S"] @ Ti),
-                    J3=_sym_np(Dch @ vals["J3"] @ Dch.T), L3=_sym_np(Dinv.T @ vals["L3"] @ Dinv))
+    new_vals.update(R=sym(T @ vals["R"] @ T.T), S=sym(Ti.T @ vals["S"] @ Ti),
+                    J3=sym(Dch @ vals["J3"] @ Dch.T), L3=sym(Dinv.T @ vals["L3"] @ Dinv))
     return P_new, new_vals
 
 
@@ -727,23 +691,23 @@ def _scaling_L(L3, J3, r, completion="balanced"):
     """
     if not r:
         return np.zeros((0, 0)), np.zeros((0, 0))
-    gap = _sym_np(L3 - np.linalg.inv(J3))
+    gap = sym(L3 - np.linalg.inv(J3))
     g_eigs = np.linalg.eigvalsh(gap)
     if g_eigs.min() <= 0:
         raise SolverError(f"reconstruction: L3 - J3^-1 is not positive definite (min eig "
                           f"{g_eigs.min():.3g}); increase coupling_beta")
     if completion == "identity":
-        L1 = _sym_np(np.linalg.inv(gap))
+        L1 = sym(np.linalg.inv(gap))
         L2 = np.eye(r)
     else:
         L1 = L3
         L2 = _sqrtm_pd(L3)[0] @ _sqrtm_pd(gap)[0]
-    L = _sym_np(np.block([[L1, L2], [L2.T, L3]]))
-    return L, _sym_np(np.linalg.inv(L))
+    L = sym(np.block([[L1, L2], [L2.T, L3]]))
+    return L, sym(np.linalg.inv(L))
 
 
 def _sqrtm_pd(M):
-    w, V = np.linalg.eigh(_sym_np(M))
+    w, V = np.linalg.eigh(sym(M))
     return (V * np.sqrt(w)) @ V.T, (V / np.sqrt(w)) @ V.T
 
 
@@ -803,7 +767,7 @@ def _reconstruct_congruence(parts, block_sizes, vals, gamma, options, info):
     root = np.sqrt(sig)
     M = U * root                          # symmetric split, M N^T = I - R S
     N = Vt.T * root
-    Psi = _sym_np(np.block([
+    Psi = sym(np.block([
         [A @ R + R @ A.T, A, B1a, R @ C1a.T],
         [A.T, A.T @ S + S @ A, S @ B1a, C1a.T],
         [B1a.T, B1a.T @ S, -np.eye(ma), D11a.T],
@@ -813,16 +777,16 @@ def _reconstruct_congruence(parts, block_sizes, vals, gamma, options, info):
     # Projection margins (must be < 0: they are (4.3.9), (4.3.10) up to congruence).
     WG = sla.null_space(Gam.T)
     WL = sla.null_space(Lam)
-    info["projection_max_eig"] = [float(np.linalg.eigvalsh(_sym_np(WG.T @ Psi @ WG)).max()),
-                                  float(np.linalg.eigvalsh(_sym_np(WL.T @ Psi @ WL)).max())]
+    info["projection_max_eig"] = [float(np.linalg.eigvalsh(sym(WG.T @ Psi @ WG)).max()),
+                                  float(np.linalg.eigvalsh(sym(WL.T @ Psi @ WL)).max())]
     # Diagonal equilibration T Psi T (Ruiz), Gam -> T Gam, Lam -> Lam T: same solutions Theta^.
     T = _ruiz_equilibration(Psi)
-    Psi_e, Gam_e, Lam_e = _sym_np(T[:, None] * Psi * T[None, :]), T[:, None] * Gam, Lam * T[None, :]
+    Psi_e, Gam_e, Lam_e = sym(T[:, None] * Psi * T[None, :]), T[:, None] * Gam, Lam * T[None, :]
     Th, lmax_e, rho = explicit_projection_solution(Psi_e, Gam_e, Lam_e)
     info["explicit_max_eig_equilibrated"] = lmax_e
     if Th is not None:
         G = Gam @ Th @ Lam
-        lmax = float(np.linalg.eigvalsh(_sym_np(Psi + G + G.T)).max())
+        lmax = float(np.linalg.eigvalsh(sym(Psi + G + G.T)).max())
     else:
         lmax = np.inf
     info["theta_method"] = "explicit"
@@ -832,18 +796,18 @@ def _reconstruct_congruence(parts, block_sizes, vals, gamma, options, info):
         scale = float(np.linalg.norm(Psi_e, 2))
         G = Gam_e @ Thv @ Lam_e
         F = Psi_e / scale + (G + G.T) / scale
-        cons = [_sym(F) << t * np.eye(F.shape[0]), t >= -1.0]
+        cons = [sym(F) << t * np.eye(F.shape[0]), t >= -1.0]
         if options.omega_norm_bound is not None:
             cons.append(cp.sigma_max(Thv) <= options.omega_norm_bound * scale)
         prob = cp.Problem(cp.Minimize(t), cons)
-        status = _solve(prob, options.solver, options.fallback_solver)
+        status = _solve(prob, options.solver)
         info["theta_sdp_t"] = None if t.value is None else float(t.value)
         if Thv.value is None:
             raise SolverError(f"reconstruction: congruence-form controller LMI not solved ({status}); "
                               f"projection margins {info['projection_max_eig']}")
         Th = np.asarray(Thv.value)
         G = Gam @ Th @ Lam
-        lmax = float(np.linalg.eigvalsh(_sym_np(Psi + G + G.T)).max())
+        lmax = float(np.linalg.eigvalsh(sym(Psi + G + G.T)).max())
         info["theta_method"] = f"SDP ({status})"
     info["omega_lmi_max_eig"] = lmax
     if not lmax < 0:
@@ -877,7 +841,7 @@ def _reconstruct_xcl(parts, block_sizes, vals, gamma, options: LFTSynthesisOptio
     lhs = np.block([[np.eye(n), R], [np.zeros((k, n)), M.T]])
     rhs = np.block([[S, np.eye(n)], [N.T, np.zeros((k, n))]])
     X_cl = np.linalg.solve(lhs.T, rhs.T).T
-    X_cl = _sym_np(X_cl)
+    X_cl = sym(X_cl)
     x_eigs = np.linalg.eigvalsh(X_cl)
     info["X_cl_eig_range"] = [float(x_eigs.min()), float(x_eigs.max())]
     if x_eigs.min() <= 0:
@@ -929,12 +893,12 @@ def _reconstruct_xcl(parts, block_sizes, vals, gamma, options: LFTSynthesisOptio
                         [C0, D11cal, -Lam_out]])                                # (4.3.22)
         Pbar = np.hstack([Bcal.T @ X_cl, Z((Bcal.shape[1], Lam_in.shape[0])), D12cal.T])  # (4.3.23)
         Qbar = np.hstack([Ccal, D21cal, Z((Ccal.shape[0], Lam_out.shape[0]))])
-    Psi = _sym_np(Psi)
+    Psi = sym(Psi)
     # Projection-lemma diagnostics: both projections must be negative definite.
     WP = sla.null_space(Pbar)
     WQ = sla.null_space(Qbar)
-    info["projection_max_eig"] = [float(np.linalg.eigvalsh(_sym_np(WP.T @ Psi @ WP)).max()),
-                                  float(np.linalg.eigvalsh(_sym_np(WQ.T @ Psi @ WQ)).max())]
+    info["projection_max_eig"] = [float(np.linalg.eigvalsh(sym(WP.T @ Psi @ WP)).max()),
+                                  float(np.linalg.eigvalsh(sym(WQ.T @ Psi @ WQ)).max())]
     dim = Psi.shape[0]
     # Preconditioning (hand-written; cvxpy has none for this structure): with the QR
     # factorizations Pbar^T = U_P R_P and Qbar^T = U_Q R_Q, (4.3.21) reads
@@ -947,11 +911,11 @@ def _reconstruct_xcl(parts, block_sizes, vals, gamma, options: LFTSynthesisOptio
     Omt = cp.Variable((U_P.shape[1], U_Q.shape[1]), name="Omega_tilde")
     t = cp.Variable(name="t")
     F = Psi_n + U_P @ Omt @ U_Q.T + U_Q @ Omt.T @ U_P.T                 # (4.3.21), normalized
-    cons = [_sym(F) << t * np.eye(dim), t >= -1.0]
+    cons = [sym(F) << t * np.eye(dim), t >= -1.0]
     if options.omega_norm_bound is not None:
         cons.append(cp.sigma_max(Omt) <= options.omega_norm_bound)
     prob = cp.Problem(cp.Minimize(t), cons)
-    status = _solve(prob, options.solver, options.fallback_solver)
+    status = _solve(prob, options.solver)
     if status not in ("optimal", "optimal_inaccurate") or t.value is None:
         raise SolverError(f"reconstruction: Omega LMI (4.3.21) solver status {status}")
     t_best = float(t.value)
@@ -964,8 +928,8 @@ def _reconstruct_xcl(parts, block_sizes, vals, gamma, options: LFTSynthesisOptio
     Omt_best = Omt.value
     rho = cp.Variable(name="rho")
     target = options.omega_margin_fraction * t_best
-    prob2 = cp.Problem(cp.Minimize(rho), [_sym(F) << target * np.eye(dim), cp.sigma_max(Omt) <= rho])
-    status2 = _solve(prob2, options.solver, options.fallback_solver)
+    prob2 = cp.Problem(cp.Minimize(rho), [sym(F) << target * np.eye(dim), cp.sigma_max(Omt) <= rho])
+    status2 = _solve(prob2, options.solver)
     Omt_val = Omt.value if (status2 in ("optimal", "optimal_inaccurate") and Omt.value is not None) \
         else Omt_best
     def to_omega(Ot):
@@ -973,7 +937,7 @@ def _reconstruct_xcl(parts, block_sizes, vals, gamma, options: LFTSynthesisOptio
 
     def max_eig(Om):
         F_val = Psi + Pbar.T @ Om @ Qbar + Qbar.T @ Om.T @ Pbar
-        return float(np.linalg.eigvalsh(_sym_np(F_val)).max())
+        return float(np.linalg.eigvalsh(sym(F_val)).max())
 
     Om = to_omega(Omt_val)
     lmax = max_eig(Om)
@@ -1014,7 +978,6 @@ def verify_gain_scheduled(P, K, block_sizes, nmeas, ncon, gamma, n_random=200, s
     VerificationError
         At the first failing Theta, naming it.
     """
-    from ..analysis.verify import verify_controller
 
     nK = len(block_sizes)
     r = int(sum(block_sizes))
@@ -1043,8 +1006,51 @@ def verify_gain_scheduled(P, K, block_sizes, nmeas, ncon, gamma, n_random=200, s
 # --------------------------------------------------------------------------------------
 # Main entry point
 # --------------------------------------------------------------------------------------
+def _scaled_problem(P, block_sizes, nmeas, ncon, opt):
+    """The plant after the time scaling and the optional I/O scaling: ``(Ps, omega_s, u_scale, y_scale)``."""
+    parts0 = partition_lft_plant(P, block_sizes, nmeas, ncon)
+    # Time scaling s -> s / omega_s: A/omega, B and C by 1/sqrt(omega) (same H-inf norms).
+    omega_s = _frequency_scale(parts0["A"], opt.frequency_scale)
+    A, B, C, D = control.ssdata(P)
+    Ps = control.ss(A / omega_s, B / np.sqrt(omega_s), C / np.sqrt(omega_s), D)
+    u_scale, y_scale = np.ones(ncon), np.ones(nmeas)
+    if opt.io_scaling:
+        Ps, u_scale, y_scale = _io_scaled_plant(Ps, block_sizes, nmeas, ncon)
+    return Ps, omega_s, u_scale, y_scale
+
+
+def lft_lmi_gamma(P, block_sizes, nmeas: int, ncon: int, options: LFTSynthesisOptions | None = None) -> float:
+    """Smallest certified gamma of the LMIs (4.3.9)-(4.3.12) (step 1 of :func:`lft_gain_scheduled_hinf`).
+
+    The same scalings and bisection as the synthesis, without the controller
+    reconstruction: an upper bound of the LMI infimum backed by a numpy-checked
+    point (``options.scaling_form`` decides the certificate's parameter set).
+    """
+    opt = options or LFTSynthesisOptions()
+    P = control.ss(P)
+    block_sizes = [int(b) for b in block_sizes]
+    Ps = _scaled_problem(P, block_sizes, nmeas, ncon, opt)[0]
+    lmis = _CharacterizationLMIs(partition_lft_plant(Ps, block_sizes, nmeas, ncon), block_sizes, opt)
+    return _minimize_gamma(lmis, opt, {"bisection": []})
+
+
+def lft_lmis_feasible(P, block_sizes, nmeas: int, ncon: int, gamma: float,
+                      options: LFTSynthesisOptions | None = None) -> bool:
+    """Whether (4.3.9)-(4.3.12) have a numpy-certified solution at the prescribed ``gamma``.
+
+    False means that the solver found no certified point (an infeasibility
+    verdict of the solver, or a point that fails the check).
+    """
+    opt = options or LFTSynthesisOptions()
+    P = control.ss(P)
+    block_sizes = [int(b) for b in block_sizes]
+    Ps = _scaled_problem(P, block_sizes, nmeas, ncon, opt)[0]
+    lmis = _CharacterizationLMIs(partition_lft_plant(Ps, block_sizes, nmeas, ncon), block_sizes, opt)
+    return bool(lmis.solve(float(gamma), minimize_kappa=False)[0])
+
+
 def lft_gain_scheduled_hinf(P, block_sizes, nmeas: int, ncon: int, gamma: float | None = None,
-                            options: LFTSynthesisOptions | None = None, **option_overrides
+                            options: LFTSynthesisOptions | None = None
                             ) -> LFTGainScheduledResult:
     """LFT gain-scheduled H-infinity controller (Apkarian-Gahinet; section 4.3).
 
@@ -1065,8 +1071,6 @@ def lft_gain_scheduled_hinf(P, block_sizes, nmeas: int, ncon: int, gamma: float 
         built at ``gamma_backoff * gamma_lmi``, or at the first rung
         ``f * gamma_lmi`` of ``gamma_ladder`` that gives a verified controller.
     options : LFTSynthesisOptions, optional
-    **option_overrides
-        Fields of :class:`LFTSynthesisOptions` (e.g. ``frequency_scale=100``).
 
     Returns
     -------
@@ -1085,23 +1089,14 @@ def lft_gain_scheduled_hinf(P, block_sizes, nmeas: int, ncon: int, gamma: float 
     """
     t_start = time.perf_counter()
     opt = options or LFTSynthesisOptions()
-    if option_overrides:
-        opt = LFTSynthesisOptions(**{**asdict(opt), **option_overrides})
     block_sizes = [int(b) for b in block_sizes]
     if any(b < 1 for b in block_sizes):
         raise ConfigError("block_sizes must be positive integers")
     P = control.ss(P)
-    parts0 = partition_lft_plant(P, block_sizes, nmeas, ncon)
-    # Time scaling s -> s / omega_s: A/omega, B and C by 1/sqrt(omega) (same H-inf norms).
-    omega_s = _frequency_scale(parts0["A"], opt.frequency_scale)
-    A, B, C, D = control.ssdata(P)
-    Ps = control.ss(A / omega_s, B / np.sqrt(omega_s), C / np.sqrt(omega_s), D)
-    u_scale, y_scale = np.ones(ncon), np.ones(nmeas)
-    if opt.io_scaling:
-        Ps, u_scale, y_scale = _io_scaled_plant(Ps, block_sizes, nmeas, ncon)
+    Ps, omega_s, u_scale, y_scale = _scaled_problem(P, block_sizes, nmeas, ncon, opt)
     parts = partition_lft_plant(Ps, block_sizes, nmeas, ncon)
     lmis = _CharacterizationLMIs(parts, block_sizes, opt)
-    info = dict(scaling_form=opt.scaling_form, frequency_scale=omega_s, solver=opt.solver,
+    info = dict(scaling_form=opt.scaling_form, frequency_scale=omega_s, solver=opt.solver.solver,
                 options=asdict(opt), bisection=[])
 
     if gamma is not None and opt.gamma_ladder:
@@ -1115,7 +1110,7 @@ def lft_gain_scheduled_hinf(P, block_sizes, nmeas: int, ncon: int, gamma: float 
         if not ok and str(status).startswith("solver_error"):
             # Interior-point solvers often stop with a numerical error on infeasible LMIs;
             # ask the fallback (SCS by default here) for a decision.
-            lmis.opt = LFTSynthesisOptions(**{**asdict(opt), "fallback_solver": opt.fallback_solver or "SCS"})
+            lmis.opt = replace(opt, solver=replace(opt.solver, fallbacks=opt.solver.fallbacks or ("SCS",)))
             ok, vals, status = lmis.solve(gamma, minimize_kappa=False)
             lmis.opt = opt
         if not ok:
@@ -1272,8 +1267,8 @@ def _controller_at(gamma_used, *, gamma_lmi, P, Ps, lmis, block_sizes, nmeas, nc
     info["time_reconstruction"] = time.perf_counter() - t0
 
     t0 = time.perf_counter()
-    ver = verify_gain_scheduled(P, K, block_sizes, nmeas, ncon, gamma_used, n_random=opt.n_random,
-                                seed=opt.seed, rtol=opt.verify_rtol, crosscheck=opt.verify_crosscheck)
+    ver = verify_gain_scheduled(P, K, block_sizes, nmeas, ncon, gamma_used, n_random=opt.verify.n_points,
+                                seed=opt.verify.seed, rtol=opt.verify.rtol, crosscheck=opt.verify.crosscheck)
     info["time_verification"] = time.perf_counter() - t0
     return K, k, ver
 
@@ -1291,7 +1286,7 @@ def _minimize_gamma(lmis: _CharacterizationLMIs, opt: LFTSynthesisOptions, info)
     if opt.scaling_form == "unit":
         v, cons = lmis.build(None, gamma_is_variable=True)
         prob = cp.Problem(cp.Minimize(v["gamma"]), cons)
-        status = _solve(prob, opt.solver, opt.fallback_solver)
+        status = _solve(prob, opt.solver)
         g = float(v["gamma"].value) if (status in ("optimal", "optimal_inaccurate")
                                          and v["gamma"].value is not None) else None
         info["gamma_sdp_status"] = status

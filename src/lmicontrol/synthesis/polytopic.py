@@ -65,23 +65,25 @@ the last ``ncon`` inputs are ``u``, the last ``nmeas`` outputs are ``y``, and
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 import control
 import cvxpy as cp
 
 from ..errors import ConfigError, InfeasibleError, NotStabilizableError, SolverError, VerificationError
-from ..analysis.verify import closed_loop, partition_plant, verify_controller
+from ..lmi import SolverPolicy, sym
+from ..options import options_from_mapping
+from ..analysis.verify import VerifyOptions, closed_loop, partition_plant, verify_controller
 from ..lft import AffineParameterDependentSystem, ParameterBox
-from . import hinf_lmi as _hinf_lmi
-from .hinf_lmi import (_RSLmis, _Scaled, _initial_state_scaling, _null, _solve_theta, _solve_theta_congruence,
-                       _sym, _two_stage_bisection, check_stabilizable_detectable)
+from .hinf_lmi import HinfLmiOptions
+from .rs_lmis import (RSLmis, ScaledPlant, VertexData, check_stabilizable_detectable, initial_state_scaling,
+                      solve_theta_congruence, solve_theta_direct, two_stage_bisection)
 
 __all__ = [
     "PolytopicPlant", "PolytopicHinfResult", "DescriptorCoverReport",
     "parameter_box", "box_corners", "polytopic_coordinates", "polytopic_plant_from_affine",
-    "polytopic_hinf", "descriptor_to_polytopic", "descriptor_closed_loop_vertices",
+    "polytopic_hinf", "PolytopicOptions", "descriptor_to_polytopic", "descriptor_closed_loop_vertices",
     "manipulator_polytopic_problem", "polytopic_controller_matrices",
 ]
 
@@ -329,96 +331,25 @@ _CLARABEL_OPTION_SETS = (
 )
 
 
-def _run_polytopic_solver(prob, solver):
-    """Solve ``prob`` with ``solver``; for Clarabel try the option sets of ``_CLARABEL_OPTION_SETS`` in turn.
+@dataclass(frozen=True)
+class PolytopicOptions(HinfLmiOptions):
+    """Options of :func:`polytopic_hinf`: those of :class:`~lmicontrol.synthesis.hinf_lmi.HinfLmiOptions`
+    (state scaling computed on the mean vertex and shared by all vertices), with
+    ``verify.n_points`` seeded random frozen points checked besides the vertices,
+    and ``clarabel_retry``: the Clarabel option sets tried in turn for the
+    vertex LMIs (``_CLARABEL_OPTION_SETS``; ``()``: the LTI kernel's settings only)."""
 
-    Returns after the first set with which the solver returns a status (a
-    :class:`cvxpy.error.SolverError` -- Clarabel's NumericalError -- moves on to
-    the next set; the last one is re-raised).  Each attempt is
-    :func:`lmicontrol.synthesis.hinf_lmi._run_solver` with the set's options on
-    top of the kernel's; other solvers use it unchanged.
-    """
-    if solver != "CLARABEL":
-        _hinf_lmi._run_solver(prob, solver)
-        return
-    last = None
-    for extra in _CLARABEL_OPTION_SETS:
-        try:
-            _hinf_lmi._run_solver(prob, "CLARABEL", extra)
-            return
-        except cp.error.SolverError as exc:
-            last = exc
-    raise last
+    verify: VerifyOptions = VerifyOptions(n_points=20)
+    clarabel_retry: tuple = _CLARABEL_OPTION_SETS
 
+    @classmethod
+    def from_config(cls, spec) -> "PolytopicOptions":
+        """Options from a config mapping (``designs/<id>/synthesis``); unknown keys are a ConfigError."""
+        return options_from_mapping(cls, spec)
 
-# --------------------------------------------------------------------------- the vertex LMIs
-class _VertexData:
-    """Per-vertex data in the layout :meth:`_RSLmis.lmi_r` / :meth:`_RSLmis.lmi_s` expect."""
-
-    def __init__(self, sc, NR, NS):
-        self.A, self.B1, self.C1, self.D11, self.NR, self.NS = sc.A, sc.B1, sc.C1, sc.D11, NR, NS
-        self.n, self.m1, self.p1 = sc.A.shape[0], sc.B1.shape[1], sc.C1.shape[0]
-
-
-class _PolytopicRSLmis(_RSLmis):
-    """LMIs of section 4.2: (3.5.1), (3.5.2) at every vertex with common (R, S), and (3.5.3).
-
-    Reuses the certified feasibility solve, the bisection and the centering of
-    :class:`~lmicontrol.synthesis.hinf_lmi._RSLmis`; only the constraint set
-    (all vertices), the numpy certificate (worst vertex) and the solve policy
-    (:func:`_run_polytopic_solver`) differ.
-    """
-
-    # every SDP (feasibility, centering) goes through the Clarabel retry policy
-    _solve = staticmethod(_run_polytopic_solver)
-
-    def __init__(self, scs, rs_bound, margin):
-        ref = scs[0]
-        # N_R, N_S are common: B2, D12, C2, D21 do not depend on the vertex  (4.2.3)
-        NR = _null(np.hstack([ref.B2.T, ref.D12.T]))
-        NS = _null(np.hstack([ref.C2, ref.D21]))
-        self.vertex_data = [_VertexData(sc, NR, NS) for sc in scs]
-        n = ref.A.shape[0]
-        self.n, self.m1, self.p1 = n, ref.B1.shape[1], ref.C1.shape[0]
-        self.NR, self.NS = NR, NS
-        self.margin = margin
-        self.R = cp.Variable((n, n), symmetric=True, name="R")
-        self.S = cp.Variable((n, n), symmetric=True, name="S")
-        self.g = cp.Parameter(nonneg=True, name="gamma", value=1.0)
-        In = np.eye(n)
-        cons = self._vertex_constraints(margin) + [
-            cp.bmat([[self.R, In], [In, self.S]]) >> margin * np.eye(2 * n)]      # (3.5.3)
-        if rs_bound is not None and np.isfinite(rs_bound):
-            cons.append(cp.trace(self.R) + cp.trace(self.S) <= rs_bound)
-        self.prob = cp.Problem(cp.Minimize(0), cons)
-        # centering problem in the layout _RSLmis.center expects (built here for all vertices)
-        self.eta = cp.Parameter(nonneg=True, name="eta", value=1.0)
-        self.cmargin = cp.Parameter(nonneg=True, name="center_margin", value=margin)
-        cons_c = self._vertex_constraints(self.cmargin) + [
-            cp.bmat([[self.R, self.eta * In], [self.eta * In, self.S]]) >> margin * np.eye(2 * n)]
-        self.prob_c = cp.Problem(cp.Minimize(cp.trace(self.R) + cp.trace(self.S)), cons_c)
-
-    def _vertex_constraints(self, margin):
-        cons = []
-        for vd in self.vertex_data:
-            LR = _RSLmis.lmi_r(vd, self.R, self.g, cp)          # (3.5.1) at vertex i
-            LS = _RSLmis.lmi_s(vd, self.S, self.g, cp)          # (3.5.2) at vertex i
-            cons += [_sym(LR) << -margin * np.eye(LR.shape[0]), _sym(LS) << -margin * np.eye(LS.shape[0])]
-        return cons
-
-    def vertex_check(self, R, S, g):
-        """Largest eigenvalue of (3.5.1) and (3.5.2) at every vertex (two arrays)."""
-        R, S = _sym(R), _sym(S)
-        eR = np.array([np.linalg.eigvalsh(_sym(_RSLmis.lmi_r(vd, R, g, np))).max() for vd in self.vertex_data])
-        eS = np.array([np.linalg.eigvalsh(_sym(_RSLmis.lmi_s(vd, S, g, np))).max() for vd in self.vertex_data])
-        return eR, eS
-
-    def check(self, R, S, g):
-        """Worst vertex of (3.5.1), (3.5.2), and minus the smallest eigenvalue of (3.5.3)."""
-        eR, eS = self.vertex_check(R, S, g)
-        n = self.n
-        eC = float(-np.linalg.eigvalsh(np.block([[_sym(R), np.eye(n)], [np.eye(n), _sym(S)]])).min())
-        return float(eR.max()), float(eS.max()), eC
+    def vertex_policy(self) -> SolverPolicy:
+        """The policy of the vertex (R, S) LMIs: ``solver`` with the Clarabel retry sets."""
+        return replace(self.solver, retry_options={"CLARABEL": tuple(self.clarabel_retry)} if self.clarabel_retry else {})
 
 
 # --------------------------------------------------------------------------- result
@@ -481,12 +412,7 @@ class PolytopicHinfResult:
 
 # --------------------------------------------------------------------------- synthesis
 def polytopic_hinf(vertices, nmeas: int | None = None, ncon: int | None = None, gamma: float | None = None, *,
-                   box=None, frozen_plant=None, n_verify: int = 20, seed: int = 0,
-                   gamma_rtol: float = 1e-3, solver: str = "CLARABEL", solver_fallback: bool = True,
-                   state_scaling="balance", rs_balancing: bool = True, rs_balancing_rtol: float = 1e-2,
-                   io_scaling: bool = True, rs_bound: float = 1e7, lmi_margin: float = 1e-8,
-                   center_etas=(1.5,), gamma_backoff=(1, 3, 10, 30, 100), order_tol: float = 1e-6,
-                   verify_rtol: float = 1e-6, verify_crosscheck: bool = True) -> PolytopicHinfResult:
+                   box=None, frozen_plant=None, options: PolytopicOptions | None = None) -> PolytopicHinfResult:
     """Gain-scheduled (self-scheduled) H-infinity synthesis on a polytopic plant (section 4.2, ``hinfgs``).
 
     Parameters
@@ -506,14 +432,9 @@ def polytopic_hinf(vertices, nmeas: int | None = None, ncon: int | None = None, 
         ``p -> control.StateSpace``: the true frozen plant used for the
         random-point verification instead of the polytope member (e.g.
         :meth:`DescriptorCoverReport.frozen_plant` for a descriptor model).
-    n_verify : int
-        Number of seeded random frozen points checked in addition to the vertices.
-    seed : int
-        Seed of ``np.random.default_rng`` for these points.
-    gamma_rtol, solver, solver_fallback, state_scaling, rs_balancing, rs_balancing_rtol, io_scaling,
-    rs_bound, lmi_margin, center_etas, gamma_backoff, order_tol, verify_rtol, verify_crosscheck
-        As in :func:`lmicontrol.synthesis.hinf_lmi.hinfsyn_lmi` (state scaling
-        is computed on the mean vertex and shared by all vertices).
+    options : PolytopicOptions, optional
+        ``verify.n_points`` seeded random frozen points (``verify.seed``) are
+        checked in addition to the vertices.
 
     Returns
     -------
@@ -533,7 +454,9 @@ def polytopic_hinf(vertices, nmeas: int | None = None, ncon: int | None = None, 
     VerificationError
         No controller passed the frozen-point verification.
     """
+    opt = options or PolytopicOptions()
     t_start = time.perf_counter()
+    rs_bound, lmi_margin, n_verify = opt.rs_bound, opt.lmi_margin, opt.verify.n_points
     if isinstance(vertices, PolytopicPlant):
         plant = vertices
         if (nmeas is not None and nmeas != plant.nmeas) or (ncon is not None and ncon != plant.ncon):
@@ -560,19 +483,23 @@ def polytopic_hinf(vertices, nmeas: int | None = None, ncon: int | None = None, 
 
     # ---------------------------------------------------------------- common scaling
     mean = {k: sum(q[k] for q in parts) / N for k in ("A", "B1", "B2", "C1", "C2")}
-    t = _initial_state_scaling(state_scaling, mean["A"], np.hstack([mean["B1"], mean["B2"]]),
-                               np.vstack([mean["C1"], mean["C2"]]), "polytopic_hinf", ConfigError)
+    t = initial_state_scaling(opt.state_scaling, mean["A"], np.hstack([mean["B1"], mean["B2"]]),
+                              np.vstack([mean["C1"], mean["C2"]]), "polytopic_hinf", ConfigError)
+    vertex_policy = opt.vertex_policy()
 
     def build(tvec):
-        scs_ = [_Scaled(q, tvec, io_scaling) for q in parts]
-        return scs_, _PolytopicRSLmis(scs_, rs_bound, lmi_margin)
+        scs_ = [ScaledPlant(q, tvec, opt.io_scaling) for q in parts]
+        # N_R, N_S are common: B2, D12, C2, D21 do not depend on the vertex  (4.2.3)
+        NR, NS = scs_[0].null_spaces()
+        lmis_ = RSLmis([VertexData.from_scaled(sc_, NR, NS) for sc_ in scs_], rs_bound, lmi_margin, vertex_policy)
+        return scs_, lmis_
 
     scs, lmis = build(t)
 
     # ---------------------------------------------------------------- (R, S): certified bisection
     try:
         if gamma is not None:
-            ok, Rv, Sv, rec = lmis.feasible(gamma, solver, solver_fallback)
+            ok, Rv, Sv, rec = lmis.feasible(gamma, fallback=True)
             info["solver_steps"].append(rec)
             if not ok:
                 if rec["status"] in (cp.INFEASIBLE, cp.INFEASIBLE_INACCURATE, "solver failed"):
@@ -586,9 +513,9 @@ def polytopic_hinf(vertices, nmeas: int | None = None, ncon: int | None = None, 
                     f"{rec['status']}) that violates the vertex LMIs. Try the other solver or a larger gamma.")
             gamma_lmi, levels = float(gamma), [float(gamma)]
         else:
-            gamma_lmi, Rv, Sv, scs, lmis = _two_stage_bisection(
-                build, t, (scs, lmis), gamma_rtol, rs_balancing, rs_balancing_rtol, solver, solver_fallback, info)
-            levels = [gamma_lmi * (1 + b * gamma_rtol) for b in gamma_backoff]
+            gamma_lmi, Rv, Sv, scs, lmis = two_stage_bisection(
+                build, t, (scs, lmis), opt.gamma_rtol, opt.rs_balancing, opt.rs_balancing_rtol, info)
+            levels = [gamma_lmi * (1 + b * opt.gamma_rtol) for b in opt.gamma_backoff]
     except InfeasibleError as exc:
         if str(exc).startswith("polytopic_hinf"):
             raise
@@ -599,13 +526,13 @@ def polytopic_hinf(vertices, nmeas: int | None = None, ncon: int | None = None, 
         raise SolverError(f"polytopic_hinf ({N} vertices, common R, S): {exc}") from exc
     info["state_scaling"], info["u_scaling"], info["y_scaling"] = scs[0].t, scs[0].su, scs[0].sy
     info["gamma_step1"] = gamma_lmi
-    R0, S0 = _sym(Rv), _sym(Sv)
+    R0, S0 = sym(Rv), sym(Sv)
     chk = lmis.check(R0, S0, gamma_lmi)
     cmargin = 0.5 * min(-chk[0], -chk[1])
     info["center_margin"] = cmargin
 
     # ---------------------------------------------------------------- controllers + verification
-    rng = np.random.default_rng(seed)
+    rng = np.random.default_rng(opt.verify.seed)
     if plant.box is not None:
         points = [plant.box.denormalize(th) for th in plant.box.sample_normalized(n_verify, rng)]
         point_weights = [polytopic_coordinates(p, plant.box) for p in points]
@@ -614,16 +541,15 @@ def polytopic_hinf(vertices, nmeas: int | None = None, ncon: int | None = None, 
         point_weights = list(rng.dirichlet(np.ones(N), size=n_verify)) if n_verify else []
     failures = []
     for gamma_1 in levels:
-        eta, Rc, Sc_ = lmis.center(gamma_1, center_etas, solver, solver_fallback, info, margin=cmargin)
-        Rv, Sv = (R0, S0) if eta is None else (_sym(Rc), _sym(Sc_))
+        eta, Rc, Sc_ = lmis.center(gamma_1, opt.center_etas, info, margin=cmargin)
+        Rv, Sv = (R0, S0) if eta is None else (sym(Rc), sym(Sc_))
         try:
-            Ks, k = _vertex_controllers(scs, parts, Rv, Sv, gamma_1, lmi_margin, order_tol, solver,
-                                        solver_fallback, info)
+            Ks, k = _vertex_controllers(scs, parts, Rv, Sv, gamma_1, lmi_margin, opt.order_tol, opt.solver, info)
         except SolverError as exc:
             failures.append(f"gamma = {gamma_1:.6g}: {exc}")
             continue
         records, bad = _verify_points(plant, Ks, gamma_1, points, point_weights, frozen_plant,
-                                      verify_rtol, verify_crosscheck)
+                                      opt.verify.rtol, opt.verify.crosscheck)
         if not bad:
             break
         failures.append(f"gamma = {gamma_1:.6g}: " + "; ".join(bad[:3]) + (" ..." if len(bad) > 3 else ""))
@@ -643,7 +569,7 @@ def polytopic_hinf(vertices, nmeas: int | None = None, ncon: int | None = None, 
                                order=k, plant=plant, verification=records, info=info)
 
 
-def _vertex_controllers(scs, parts, Rv, Sv, gamma_1, margin, order_tol, solver, fallback, info):
+def _vertex_controllers(scs, parts, Rv, Sv, gamma_1, margin, order_tol, policy, info):
     """Theta_i at every vertex from (3.5.4) with the common X_cl of (R, S); original u, y units."""
     n = parts[0]["n"]
     In = np.eye(n)
@@ -660,10 +586,9 @@ def _vertex_controllers(scs, parts, Rv, Sv, gamma_1, margin, order_tol, solver, 
         Mb, Nb = Ub * np.sqrt(sigb)[None, :], Vbt.T * np.sqrt(sigb)[None, :]    # M N^T = I - R S, common
         for sc in scs:
             sub = {"solver_steps": []}
-            Th = _solve_theta_congruence(sc.A * tb[None, :] / tb[:, None], sc.B1 / tb[:, None],
-                                         sc.B2 / tb[:, None], sc.C1 * tb[None, :], sc.C2 * tb[None, :],
-                                         sc.D11, sc.D12, sc.D21, Rb, Sb, Mb, Nb, gamma_1, margin, solver,
-                                         fallback, sub)
+            Th = solve_theta_congruence(sc.A * tb[None, :] / tb[:, None], sc.B1 / tb[:, None],
+                                        sc.B2 / tb[:, None], sc.C1 * tb[None, :], sc.C2 * tb[None, :],
+                                        sc.D11, sc.D12, sc.D21, Rb, Sb, Mb, Nb, gamma_1, margin, policy, sub)
             info["solver_steps"].extend(sub["solver_steps"])
             thetas.append(Th)
             lmax.append(sub.get("controller_lmi_max_eig", np.nan))
@@ -672,14 +597,14 @@ def _vertex_controllers(scs, parts, Rv, Sv, gamma_1, margin, order_tol, solver, 
         Nm = Vt[:k].T * np.sqrt(sig[:k])[None, :]
         lhs = np.block([[In, Rv], [np.zeros((k, n)), M.T]])
         rhs = np.block([[Sv, In], [Nm.T, np.zeros((k, n))]])
-        Xcl = _sym(np.linalg.lstsq(lhs.T, rhs.T, rcond=None)[0].T)     # common closed-loop Lyapunov matrix
+        Xcl = sym(np.linalg.lstsq(lhs.T, rhs.T, rcond=None)[0].T)     # common closed-loop Lyapunov matrix
         if np.linalg.eigvalsh(Xcl).min() <= 0:
             raise SolverError(f"polytopic_hinf: reduced-order X_cl is not positive definite at gamma = "
                               f"{gamma_1:.6g}; try a larger gamma_rtol or a smaller rs_bound")
         for sc in scs:
             sub = {"solver_steps": []}
-            Th, _, _ = _solve_theta(sc.A, sc.B1, sc.B2, sc.C1, sc.C2, sc.D11, sc.D12, sc.D21, Xcl, k,
-                                    gamma_1, margin, solver, fallback, sub)
+            Th, _, _ = solve_theta_direct(sc.A, sc.B1, sc.B2, sc.C1, sc.C2, sc.D11, sc.D12, sc.D21, Xcl, k,
+                                          gamma_1, margin, policy, sub)
             info["solver_steps"].extend(sub["solver_steps"])
             thetas.append(Th)
             lmax.append(sub.get("controller_lmi_explicit", {}).get("max_eig", np.nan))
@@ -690,9 +615,7 @@ def _vertex_controllers(scs, parts, Rv, Sv, gamma_1, margin, order_tol, solver, 
         if not np.all(np.isfinite(Th)):
             raise SolverError(f"polytopic_hinf: vertex {i} controller has non-finite entries at gamma = "
                               f"{gamma_1:.6g}; try a larger gamma_rtol")
-        AK, BK, CK, DK = Th[:k, :k], Th[:k, k:], Th[k:, :k], Th[k:, k:]
-        BK, CK = BK / sc.sy[None, :], CK * sc.su[:, None]           # back to the original u, y
-        DK = (DK * sc.su[:, None]) / sc.sy[None, :]
+        AK, BK, CK, DK = sc.controller_to_original(Th, k)           # back to the original u, y
         Ks.append(control.ss(AK, BK, CK, DK) if k else control.ss([], [], [], DK))
     return Ks, k
 
