@@ -155,6 +155,37 @@ designs:
       sin_12:    {disturbance: sine, amplitude: 1.0, omega: 12.0, t_final: 10.0}
       impulse:   {disturbance: impulse, amplitude: 1.0, t_final: 10.0}  # N s, applied at t = 0
     integration: {method: trapezoidal, iteration: newton, dt: 1.0e-3}
+  rtac_lpv:                # beyond the thesis (issue 13): gridded LPV synthesis with parameter-dependent
+                           # Lyapunov matrices (lmicontrol.synthesis.lpv_grid); plant, weights, noise channels
+                           # and box are those of rtac_gs (designs/rtac_gs, rtac/gs_parameter_bounds)
+    rate_model: identity   # identity: p1_dot = -p2 exactly (docs/assumptions.md), p2_dot unbounded;
+                           # bounds: |p1_dot| <= rate_bounds/p1, |p2_dot| <= rate_bounds/p2; none: constant R, S
+    include_frozen: false  # also impose the LMIs at p_dot = 0 (certifies the frozen closed loops too)
+    rate_bounds: {p1: 20.0, p2: 5.0}   # |p1_dot| = |p2| <= 20 on the box
+    bases:                 # monomial degrees of R(p), S(p) in the normalized parameters (tensor products)
+      identity: {R: {p1: 2}, S: {}}
+      bounds:   {R: {p1: 1, p2: 1}, S: {}}
+      none:     {R: {}, S: {}}
+    synthesis:             # options of lmicontrol.synthesis.lpv_grid.LPVGridOptions
+      grid: [5, 5]         # initial design grid (points per parameter, edges included)
+      max_refinements: 8
+      max_added: 30        # worst failing check points added per refinement round
+      frequency_scale: 10.0  # s -> s/10 (cart mode 11.3 rad/s), as for rtac_gs
+      rs_bound: 1.0e+4
+      gamma_backoff: 0.01
+      margin_cap: 1.0e-2
+    check:                 # certificate check (numpy eigenvalues) and frozen closed-loop check
+      grid: [41, 41]
+      random_points: 8000
+      seed: 13
+      frozen_grid: [10, 10]
+      frozen_random: 100
+    rate_sweep:            # figure extra_rtac_lpv_rates: gamma against nu2 (generic bounds)
+      nu2: [0.0, 2.0, 5.0, 20.0, 100.0, 200.0]
+      grid: [5, 5]
+      max_refinements: 4
+      check_grid: [21, 21]
+      check_random: 500
   missile_gs:              # section 7.3, (7.3.2)-(7.3.3)
     weights:
       W1: {given: direct, num: [2.01], den: [1.0, 0.201]}

@@ -1,0 +1,1072 @@
+"""Gridded LPV H-infinity synthesis with parameter-dependent Lyapunov functions.
+
+Wu, Yang, Packard & Becker (1996), "Induced L2-norm control for LPV systems with
+bounded parameter variation rates"; Apkarian & Adams (1998), "Advanced
+gain-scheduling techniques for uncertain systems".  The thesis names this as
+beyond its scope (its references [9, 35, 39]); the formulas below extend its
+LMIs (3.5.1)-(3.5.3) by the derivative terms.
+
+Problem
+-------
+A generalized plant ``P(p)`` (inputs ``[w, u]``, outputs ``[z, y]``; ``u = K y``)
+evaluated *exactly* at frozen values of ``p`` in a box (no LFT, no polytope), and
+Lyapunov matrices
+
+    R(p) = sum_k phi_k(p) R_k,   S(p) = sum_k psi_k(p) S_k
+
+on basis functions chosen by the caller (:class:`PolynomialBasis`, monomials of
+the normalized parameters).  At every grid point ``p`` and every admissible rate
+``p_dot`` of :class:`RateModel` the LMIs (Wu et al. 1996, Thm 3.3; Apkarian &
+Adams 1998, Thm 3.2)
+
+    [N_R 0; 0 I]^T [[A R + R A^T - R_dot, R C1^T, B1],
+                    [C1 R, -gamma I, D11], [B1^T, D11^T, -gamma I]] [N_R 0; 0 I] < 0
+    [N_S 0; 0 I]^T [[A^T S + S A + S_dot, S B1, C1^T],
+                    [B1^T S, -gamma I, D11^T], [C1, D11, -gamma I]] [N_S 0; 0 I] < 0
+    [[R, I], [I, S]] > 0
+
+(``N_R`` a basis of ``ker [B2^T D12^T]``, ``N_S`` of ``ker [C2 D21]``, all at
+``p``; ``R_dot = sum_i p_dot_i dR/dp_i``) are imposed; they are affine in
+``p_dot``, so for a rate box it suffices to impose them at its vertices (in the
+parameters that ``R`` or ``S`` depend on).  Three kinds of rate information:
+
+* bounds ``|p_dot_i| <= nu_i``;
+* an exact kinematic identity ``p_dot = f(p)`` for some components (RTAC:
+  ``p1 = cos theta``, ``p2 = theta_dot sin theta`` give ``p1_dot = -p2``): a
+  Lyapunov matrix depending on those components has a known derivative, and the
+  other rates need no bound;
+* none: constant ``R``, ``S`` (quadratic stability).
+
+Algorithm of :func:`lpv_grid_synthesis`
+---------------------------------------
+1. Constant scalings (state similarity by SLICOT TB01ID balancing of the plant at
+   the box centre, unit-norm control/measurement channels, optional time scaling
+   ``s -> s / omega_s``, with the rates scaled by ``1 / omega_s``): the state
+   coordinates must not depend on ``p``.
+2. ``min gamma`` over the design grid (one SDP; ``R(p_i), S(p_i) <= rs_bound I``).
+3. At ``gamma_1 = gamma_min (1 + gamma_backoff)`` the margin ``t`` of all LMIs is
+   maximized (a well-conditioned interior point, robust between grid points);
+   the point is accepted only if the LMIs, recomputed in numpy, hold at every
+   design point (solver statuses are not trusted).
+4. **Certificate check** (:func:`check_certificate`) on a grid much denser than
+   the design grid and at seeded random points; the worst failing points are
+   added to the design grid and steps 2-4 repeated (adaptive refinement).
+5. **Controller** at any ``p`` (:class:`LPVGridController`): the bounded-real LMI
+   of the closed loop after the congruence ``Pi_1 = [[R, I], [M^T, 0]]``
+   (Scherer, Gahinet & Chilali 1997) with the derivative term (Apkarian & Adams
+   1998, (3.13))
+
+       Pi_1^T X_cl_dot Pi_1 = [[-R_dot, -(S R_dot + N M_dot^T)], [., S_dot]],
+
+   is affine in ``Theta^ = [[A^, B^], [C^, D^]]`` with ``A^`` shifted by
+   ``S R_dot + N M_dot^T``; with ``N`` constant (``S`` constant) or ``M``
+   constant (``R`` constant) that shift vanishes and the controller does not
+   depend on ``p_dot`` (Apkarian & Adams 1998, section 3.3).  ``Theta^`` is the
+   explicit projection-lemma solution (one LMI: identity or no rates) or a
+   small SDP (rate-box vertices: one ``Theta^`` for all of them).
+"""
+from __future__ import annotations
+
+import itertools
+import time
+import warnings
+from dataclasses import dataclass, field
+from typing import Callable, Sequence
+
+import numpy as np
+import scipy.linalg as sla
+import control
+import cvxpy as cp
+
+from ..errors import ConfigError, InfeasibleError, SolverError, VerificationError
+from ..lft import ParameterBox
+from ..analysis.verify import partition_plant, verify_controller
+from .lmi_tools import controller_from_transformed, explicit_projection_solution
+
+__all__ = ["PolynomialBasis", "RateModel", "LPVGridProblem", "LPVGridOptions", "LPVGridResult",
+           "LPVGridController", "CertificateReport", "lpv_grid_synthesis", "check_certificate",
+           "verify_frozen_controllers", "tensor_grid", "check_points", "solve_sdp"]
+
+
+# --------------------------------------------------------------------------- problem description
+@dataclass(frozen=True)
+class PolynomialBasis:
+    """Scalar basis functions ``phi_k(theta) = prod_i theta_i^e_ki`` of the normalized parameters.
+
+    ``theta = box.normalize(p)`` lies in ``[-1, 1]^K`` (conditioning); derivatives
+    with respect to the physical ``p`` carry the factor ``1 / half_width``.
+
+    Attributes
+    ----------
+    exponents : tuple of tuple of int
+        One exponent vector (length ``K``) per basis function.
+    """
+
+    exponents: tuple
+
+    def __post_init__(self):
+        ex = tuple(tuple(int(e) for e in row) for row in self.exponents)
+        if not ex or len({len(r) for r in ex}) != 1 or any(e < 0 for r in ex for e in r):
+            raise ConfigError("PolynomialBasis: exponents must be non-empty rows of equal length, >= 0")
+        if len(set(ex)) != len(ex):
+            raise ConfigError("PolynomialBasis: repeated basis function")
+        object.__setattr__(self, "exponents", ex)
+
+    @classmethod
+    def constant(cls, n_parameters: int) -> "PolynomialBasis":
+        """The single function 1 (a constant Lyapunov matrix)."""
+        return cls(((0,) * n_parameters,))
+
+    @classmethod
+    def from_degrees(cls, names: Sequence[str], degrees: dict) -> "PolynomialBasis":
+        """Tensor-product monomials: degree ``degrees[name]`` in each named parameter (0 for the others).
+
+        ``{"p1": 2}`` with names ``("p1", "p2")`` gives ``1, p1, p1^2``.
+        """
+        names = list(names)
+        unknown = set(degrees) - set(names)
+        if unknown:
+            raise ConfigError(f"PolynomialBasis: unknown parameter(s) {sorted(unknown)}; known: {names}")
+        ranges = [range(int(degrees.get(nm, 0)) + 1) for nm in names]
+        return cls(tuple(sorted(itertools.product(*ranges), key=lambda e: (sum(e), e))))
+
+    @property
+    def size(self) -> int:
+        return len(self.exponents)
+
+    @property
+    def depends_on(self) -> tuple:
+        """Indices of the parameters that appear in some basis function."""
+        ex = np.asarray(self.exponents)
+        return tuple(int(i) for i in np.flatnonzero(ex.max(axis=0) > 0))
+
+    def values(self, theta) -> np.ndarray:
+        """``phi_k(theta)``, shape ``(size,)``."""
+        theta = np.asarray(theta, float)
+        ex = np.asarray(self.exponents)
+        return np.prod(theta[None, :] ** ex, axis=1)
+
+    def gradients(self, theta) -> np.ndarray:
+        """``d phi_k / d theta_i``, shape ``(size, K)``."""
+        theta = np.asarray(theta, float)
+        ex = np.asarray(self.exponents)
+        K = ex.shape[1]
+        out = np.zeros((len(ex), K))
+        for i in range(K):
+            e2 = ex.copy()
+            e2[:, i] = np.maximum(e2[:, i] - 1, 0)
+            out[:, i] = ex[:, i] * np.prod(theta[None, :] ** e2, axis=1)
+        return out
+
+    def labels(self, names: Sequence[str]) -> list:
+        """Human-readable names of the basis functions (``"1"``, ``"p1"``, ``"p1^2*p2"``)."""
+        out = []
+        for row in self.exponents:
+            terms = [nm if e == 1 else f"{nm}^{e}" for nm, e in zip(names, row) if e]
+            out.append("*".join(terms) or "1")
+        return out
+
+
+@dataclass(frozen=True)
+class RateModel:
+    """What is known about the parameter rates ``p_dot`` (physical units per second).
+
+    Attributes
+    ----------
+    bounds : tuple of float, optional
+        ``|p_dot_i| <= bounds[i]`` (``inf``: no bound).  ``None``: no bounds.
+    identity : callable, optional
+        ``identity(p) -> p_dot`` for the components in ``identity_components``
+        (an exact kinematic identity, e.g. ``p1_dot = -p2``); the identity takes
+        precedence over a bound for those components.
+    identity_components : tuple of int
+        Components of ``p_dot`` that ``identity`` gives.
+    include_frozen : bool
+        Also impose the LMIs at ``p_dot = 0`` (with an identity, the frozen
+        operating points ``p_dot = 0``, ``p2 != 0`` are not trajectories; this
+        makes every frozen closed loop certified as well).
+    description : str
+        Text stored with the results (e.g. ``"p1_dot = -p2 (p1 = cos theta, p2 = theta_dot sin theta)"``).
+    """
+
+    bounds: tuple | None = None
+    identity: Callable | None = None
+    identity_components: tuple = ()
+    include_frozen: bool = False
+    description: str = ""
+
+    def __post_init__(self):
+        if self.bounds is not None:
+            b = tuple(float(v) for v in self.bounds)
+            if any(not v >= 0 for v in b):
+                raise ConfigError(f"RateModel: rate bounds must be >= 0 (inf allowed), got {b}")
+            object.__setattr__(self, "bounds", b)
+        comps = tuple(int(c) for c in self.identity_components)
+        if comps and self.identity is None:
+            raise ConfigError("RateModel: identity_components given without an identity function")
+        if self.identity is not None and not comps:
+            raise ConfigError("RateModel: an identity needs identity_components (which rates it gives)")
+        object.__setattr__(self, "identity_components", comps)
+
+    @property
+    def kind(self) -> str:
+        if self.identity is not None:
+            return "identity"
+        if self.bounds is not None and any(np.isfinite(self.bounds)):
+            return "bounds"
+        return "none"
+
+    def check_bases(self, n_parameters: int, depends: Sequence[int]) -> None:
+        """Raise :class:`ConfigError` if a Lyapunov basis depends on a parameter with unknown rate."""
+        for i in depends:
+            if i in self.identity_components:
+                continue
+            nu = np.inf if self.bounds is None else self.bounds[i]
+            if not np.isfinite(nu):
+                raise ConfigError(
+                    f"RateModel: the Lyapunov basis depends on parameter {i}, whose rate is neither bounded "
+                    "nor given by an identity; make R and S independent of it, or give a bound.")
+        if self.bounds is not None and len(self.bounds) != n_parameters:
+            raise ConfigError(f"RateModel: {len(self.bounds)} rate bounds for {n_parameters} parameters")
+
+    def derivative_vertices(self, p, depends: Sequence[int]) -> np.ndarray:
+        """Rates at which the LMIs are imposed at ``p`` (rows; only components in ``depends`` nonzero)."""
+        p = np.asarray(p, float)
+        K = p.size
+        known = np.zeros(K)
+        if self.identity is not None:
+            f = np.asarray(self.identity(p), float).ravel()
+            for c in self.identity_components:
+                known[c] = f[c]
+        choices = []
+        for i in range(K):
+            if i not in depends:
+                choices.append([0.0])
+            elif i in self.identity_components:
+                choices.append([known[i]])
+            else:
+                nu = self.bounds[i]
+                choices.append([-nu, nu] if nu > 0 else [0.0])
+        verts = np.array(list(itertools.product(*choices)), float).reshape(-1, K)
+        if self.include_frozen and np.any(verts != 0):
+            verts = np.vstack([verts, np.zeros((1, K))])
+        return np.unique(verts, axis=0)
+
+
+@dataclass
+class LPVGridProblem:
+    """Gridded LPV synthesis problem.
+
+    Attributes
+    ----------
+    plant : callable or sequence of (p, control.StateSpace)
+        ``plant(p) -> control.StateSpace`` (inputs ``[w, u]``, outputs ``[z, y]``),
+        or a fixed grid of frozen plants (then no refinement beyond those points).
+    box : ParameterBox
+    nmeas, ncon : int
+    R_basis, S_basis : PolynomialBasis
+    rates : RateModel
+    """
+
+    plant: object
+    box: ParameterBox
+    nmeas: int
+    ncon: int
+    R_basis: PolynomialBasis
+    S_basis: PolynomialBasis
+    rates: RateModel = field(default_factory=RateModel)
+
+    def __post_init__(self):
+        K = self.box.n_parameters
+        for nm, b in (("R_basis", self.R_basis), ("S_basis", self.S_basis)):
+            if len(b.exponents[0]) != K:
+                raise ConfigError(f"LPVGridProblem: {nm} has {len(b.exponents[0])} parameters, box has {K}")
+        self.rates.check_bases(K, sorted(set(self.R_basis.depends_on) | set(self.S_basis.depends_on)))
+        if not callable(self.plant):
+            table = {tuple(np.round(np.asarray(p, float), 12)): sys for p, sys in self.plant}
+            if not table:
+                raise ConfigError("LPVGridProblem: empty plant grid")
+
+            def lookup(p, table=table):
+                key = tuple(np.round(np.asarray(p, float), 12))
+                if key not in table:
+                    raise ConfigError(f"LPVGridProblem: no frozen plant given at p = {list(key)} (a fixed grid "
+                                      "cannot be refined or checked elsewhere; pass a callable)")
+                return table[key]
+            self._grid = np.array(list(table.keys()))
+            self.plant = lookup
+        else:
+            self._grid = None
+
+    @property
+    def given_grid(self):
+        """The points of a fixed plant grid (None for a callable plant)."""
+        return self._grid
+
+
+@dataclass(frozen=True)
+class LPVGridOptions:
+    """Options of :func:`lpv_grid_synthesis` (generic numerical defaults; designs set theirs in config).
+
+    Attributes
+    ----------
+    grid : tuple of int
+        Initial design grid: points per parameter (tensor grid incl. the box edges).
+    check_grid : tuple of int
+        Dense check grid (points per parameter).
+    check_random : int
+        Seeded uniformly random check points (``seed``).
+    seed : int
+    max_refinements : int
+        Refinement rounds (each adds the worst failing check points to the design grid).
+    max_added : int
+        Points added per refinement round.
+    frequency_scale : float
+        Time scaling ``s -> s / omega_s`` of the plant (rates scaled accordingly),
+        undone on the controller.
+    state_scaling : {"balance", "none"}
+        Constant diagonal state similarity (TB01ID at the box centre) or none.
+    rs_bound : float
+        ``R(p_i) <= rs_bound I`` and ``S(p_i) <= rs_bound I`` at the design points (scaled coordinates).
+    gamma_backoff : float
+        The certificate and the controller are built at ``gamma_min (1 + gamma_backoff)``.
+    margin_cap : float
+        Upper bound of the maximized margin ``t`` (relative to 1) in step 3.
+    solver : str
+        cvxpy solver (``"CLARABEL"`` or ``"SCS"``).
+    gamma_guess : float
+        First level of the secant search for the root of the margin ``t(gamma)``.
+    rho_factor : float
+        Explicit projection-lemma solution: ``rho = rho_factor * rho_min`` (a
+        fixed factor keeps the controller continuous in ``p``).
+    """
+
+    grid: tuple = (5, 5)
+    check_grid: tuple = (41, 41)
+    check_random: int = 2000
+    seed: int = 0
+    max_refinements: int = 6
+    max_added: int = 30
+    frequency_scale: float = 1.0
+    state_scaling: str = "balance"
+    rs_bound: float = 1e4
+    gamma_backoff: float = 0.01
+    margin_cap: float = 1e-2
+    solver: str = "CLARABEL"
+    rho_factor: float = 2.0
+    gamma_guess: float = 1.0
+
+    def __post_init__(self):
+        if not self.frequency_scale > 0:
+            raise ConfigError("LPVGridOptions: frequency_scale must be > 0")
+        if self.state_scaling not in ("balance", "none"):
+            raise ConfigError("LPVGridOptions: state_scaling must be 'balance' or 'none'")
+        if not self.gamma_backoff >= 0:
+            raise ConfigError("LPVGridOptions: gamma_backoff must be >= 0")
+        if any(int(g) < 1 for g in tuple(self.grid) + tuple(self.check_grid)):
+            raise ConfigError("LPVGridOptions: grid sizes must be >= 1")
+
+
+# --------------------------------------------------------------------------- grids
+def tensor_grid(box: ParameterBox, sizes: Sequence[int]) -> np.ndarray:
+    """Tensor grid of the box (rows = points), ``sizes[i]`` equally spaced values of ``p_i`` incl. the edges."""
+    if len(sizes) != box.n_parameters:
+        raise ConfigError(f"tensor_grid: {len(sizes)} sizes for {box.n_parameters} parameters")
+    axes = [np.linspace(lo, hi, int(k)) if int(k) > 1 else np.array([0.5 * (lo + hi)])
+            for lo, hi, k in zip(box.lower, box.upper, sizes)]
+    mesh = np.meshgrid(*axes, indexing="ij")
+    return np.stack([m.ravel() for m in mesh], axis=1)
+
+
+def check_points(box: ParameterBox, grid_sizes: Sequence[int], n_random: int, seed: int) -> np.ndarray:
+    """Dense tensor grid plus ``n_random`` seeded uniform points of the box (rows)."""
+    rng = np.random.default_rng(seed)
+    rand = box.denormalize(box.sample_normalized(int(n_random), rng)) if n_random else np.zeros((0, box.n_parameters))
+    return np.vstack([tensor_grid(box, grid_sizes), rand])
+
+
+# --------------------------------------------------------------------------- SDP (one entry point)
+_SOLVER_OPTS = {"CLARABEL": dict(max_iter=300, accept_unknown=True),
+                "SCS": dict(eps=1e-8, max_iters=50000)}
+
+
+def solve_sdp(problem: cp.Problem, solver: str) -> str:
+    """Solve a cvxpy problem with this module's options; return its status (every solve goes through here).
+
+    Warnings (inaccuracy) are silenced: every point is re-checked in numpy by the caller.
+    """
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        try:
+            problem.solve(solver=solver, **_SOLVER_OPTS.get(solver, {}))
+        except cp.error.SolverError as exc:
+            return f"solver failed ({exc})"
+    return str(problem.status)
+
+
+# --------------------------------------------------------------------------- plant data
+def _sym(M):
+    return 0.5 * (M + np.swapaxes(M, -1, -2))
+
+
+def _null(M):
+    if M.size == 0:
+        return np.eye(M.shape[1])
+    return sla.null_space(M, rcond=1e-10)
+
+
+class _Scaling:
+    """Constant scalings: time ``s -> s/omega``, states ``x = diag(t) x~``, ``u = diag(su) u~``, ``y = diag(sy) y~``."""
+
+    def __init__(self, pp0, omega, state_scaling):
+        self.omega = float(omega)
+        n = pp0["n"]
+        A = pp0["A"] / self.omega
+        if state_scaling == "balance" and n:
+            from slycot import tb01id
+            B = np.hstack([pp0["B1"], pp0["B2"]]) / np.sqrt(self.omega)
+            C = np.vstack([pp0["C1"], pp0["C2"]]) / np.sqrt(self.omega)
+            *_, scale = tb01id(n, B.shape[1], C.shape[0], 0.0, A.copy(), B.copy(), C.copy(), job="A")
+            self.t = np.asarray(scale, float)
+        else:
+            self.t = np.ones(n)
+        t, sw = self.t, np.sqrt(self.omega)
+        B2, D12 = pp0["B2"] / t[:, None] / sw, pp0["D12"]
+        C2, D21 = pp0["C2"] * t[None, :] / sw, pp0["D21"]
+        cu = np.linalg.norm(np.vstack([B2, D12]), axis=0)
+        self.su = 1.0 / np.where(cu > 0, cu, 1.0)
+        ry = np.linalg.norm(np.hstack([C2, D21]), axis=1)
+        self.sy = 1.0 / np.where(ry > 0, ry, 1.0)
+
+    def apply(self, pp):
+        """Scaled plant blocks (dict) from :func:`partition_plant` blocks."""
+        t, w, sw = self.t, self.omega, np.sqrt(self.omega)
+        out = dict(n=pp["n"], m1=pp["m1"], m2=pp["m2"], p1=pp["p1"], p2=pp["p2"])
+        out["A"] = pp["A"] * t[None, :] / t[:, None] / w
+        out["B1"] = pp["B1"] / t[:, None] / sw
+        out["B2"] = pp["B2"] / t[:, None] / sw * self.su[None, :]
+        out["C1"] = pp["C1"] * t[None, :] / sw
+        out["C2"] = pp["C2"] * t[None, :] / sw * self.sy[:, None]
+        out["D11"] = pp["D11"]
+        out["D12"] = pp["D12"] * self.su[None, :]
+        out["D21"] = pp["D21"] * self.sy[:, None]
+        out["D22"] = pp["D22"] * self.su[None, :] * self.sy[:, None]
+        return out
+
+
+class _Point:
+    """LMI data of one frozen point ``p`` (scaled plant, projections, basis values)."""
+
+    def __init__(self, p, sc, box, R_basis, S_basis, rates, depends):
+        self.p = np.asarray(p, float)
+        self.sc = sc
+        self.theta = box.normalize(self.p)
+        self.h = box.half_width
+        self.phi, self.dphi = R_basis.values(self.theta), R_basis.gradients(self.theta) / self.h[None, :]
+        self.psi, self.dpsi = S_basis.values(self.theta), S_basis.gradients(self.theta) / self.h[None, :]
+        # rates in scaled time: d/dtau = (1/omega) d/dt
+        self.rates = rates.derivative_vertices(self.p, depends) / sc.omega
+
+    def set_plant(self, P, nmeas, ncon):
+        pp = partition_plant(P, nmeas, ncon)
+        d = self.sc.apply(pp)
+        self.d = d
+        n, m1, p1 = d["n"], d["m1"], d["p1"]
+        NR = _null(np.hstack([d["B2"].T, d["D12"].T]))
+        NS = _null(np.hstack([d["C2"], d["D21"]]))
+        Nr = sla.block_diag(NR, np.eye(m1))          # acts on [x; z; w]
+        Ns = sla.block_diag(NS, np.eye(p1))          # acts on [x; w; z]
+        Jr = np.vstack([np.eye(n), np.zeros((p1 + m1, n))])
+        Qr = np.vstack([d["A"], d["C1"], np.zeros((m1, n))])
+        Br = np.block([[np.zeros((n, n)), np.zeros((n, p1)), d["B1"]],
+                       [np.zeros((p1, n)), np.zeros((p1, p1)), d["D11"]],
+                       [d["B1"].T, d["D11"].T, np.zeros((m1, m1))]])
+        Gr = sla.block_diag(np.zeros((n, n)), -np.eye(p1 + m1))
+        Js = np.vstack([np.eye(n), np.zeros((m1 + p1, n))])
+        Qs = np.vstack([d["A"].T, d["B1"].T, np.zeros((p1, n))])
+        Bs = np.block([[np.zeros((n, n)), np.zeros((n, m1)), d["C1"].T],
+                       [np.zeros((m1, n)), np.zeros((m1, m1)), d["D11"].T],
+                       [d["C1"], d["D11"], np.zeros((p1, p1))]])
+        Gs = sla.block_diag(np.zeros((n, n)), -np.eye(m1 + p1))
+        # L_R = c0r + g cgr + a R q^T + q R a^T - a R_dot a^T   (and L_S with + S_dot)
+        self.ar, self.qr = Nr.T @ Jr, Nr.T @ Qr
+        self.c0r, self.cgr = Nr.T @ Br @ Nr, Nr.T @ Gr @ Nr
+        self.as_, self.qs = Ns.T @ Js, Ns.T @ Qs
+        self.c0s, self.cgs = Ns.T @ Bs @ Ns, Ns.T @ Gs @ Ns
+        return self
+
+    # numpy evaluation (certificate check)
+    def lmi_values(self, Rk, Sk, gamma):
+        """Largest eigenvalue of the R- and S-LMIs over the rate vertices and minus the smallest of the coupling."""
+        R = np.tensordot(self.phi, Rk, 1)
+        S = np.tensordot(self.psi, Sk, 1)
+        dR = np.tensordot(self.rates @ self.dphi.T, Rk, 1)        # (nv, n, n)
+        dS = np.tensordot(self.rates @ self.dpsi.T, Sk, 1)
+        a, q = self.ar, self.qr
+        LR = self.c0r + gamma * self.cgr + a @ R @ q.T + q @ R @ a.T - a @ dR @ a.T
+        a, q = self.as_, self.qs
+        LS = self.c0s + gamma * self.cgs + a @ S @ q.T + q @ S @ a.T + a @ dS @ a.T
+        n = R.shape[0]
+        C = np.block([[R, np.eye(n)], [np.eye(n), S]])
+        eR = float(np.linalg.eigvalsh(_sym(LR)).max())
+        eS = float(np.linalg.eigvalsh(_sym(LS)).max())
+        eC = float(-np.linalg.eigvalsh(_sym(C)).min())
+        return eR, eS, eC
+
+
+def _sym_columns(T):
+    """Columns of a linear map of a symmetric matrix: ``T[..., i, j]`` (full-matrix map) -> ``(..., n(n+1)/2)``."""
+    n = T.shape[-1]
+    iu, ju = np.triu_indices(n)
+    cols = T[..., iu, ju] + T[..., ju, iu]
+    cols[..., iu == ju] *= 0.5
+    return cols
+
+
+def _sym_matrix(v, n):
+    iu, ju = np.triu_indices(n)
+    M = np.zeros(v.shape[:-1] + (n, n))
+    M[..., iu, ju] = v
+    M[..., ju, iu] = v
+    return M
+
+
+def _affine_maps(pt, nR, nS, n):
+    """Dense affine maps ``vec(L) = F x + f`` of the R-, S-LMIs (each rate vertex) and the coupling at ``pt``.
+
+    ``x = [gamma, r_1, ..., r_nR, s_1, ..., s_nS]`` with ``r_k``, ``s_k`` the
+    upper-triangular entries of ``R_k``, ``S_k``.
+    """
+    ne = n * (n + 1) // 2
+    nx = 1 + (nR + nS) * ne
+    maps = []
+
+    def he(a, q):
+        W = np.einsum("ki,lj->klij", a, q)
+        return W + np.transpose(W, (1, 0, 3, 2))
+
+    HR, DR = _sym_columns(he(pt.ar, pt.qr)), _sym_columns(np.einsum("ki,lj->klij", pt.ar, pt.ar))
+    HS, DS = _sym_columns(he(pt.as_, pt.qs)), _sym_columns(np.einsum("ki,lj->klij", pt.as_, pt.as_))
+    # one LMI per distinct derivative of R (of S): a constant S needs one S-LMI for all rate vertices
+    for dphi in np.unique(np.round(pt.rates @ pt.dphi.T, 14), axis=0):
+        m = pt.c0r.shape[0]
+        F = np.zeros((m, m, nx))
+        F[:, :, 0] = pt.cgr
+        for k in range(nR):
+            F[:, :, 1 + k * ne:1 + (k + 1) * ne] = pt.phi[k] * HR - dphi[k] * DR
+        maps.append(("R", F.reshape(m * m, nx), pt.c0r.ravel(), m))
+    for dpsi in np.unique(np.round(pt.rates @ pt.dpsi.T, 14), axis=0):
+        m = pt.c0s.shape[0]
+        F = np.zeros((m, m, nx))
+        F[:, :, 0] = pt.cgs
+        off = 1 + nR * ne
+        for k in range(nS):
+            F[:, :, off + k * ne:off + (k + 1) * ne] = pt.psi[k] * HS + dpsi[k] * DS
+        maps.append(("S", F.reshape(m * m, nx), pt.c0s.ravel(), m))
+    # coupling [[R, I], [I, S]]
+    E = _sym_columns(np.einsum("ki,lj->klij", np.eye(n), np.eye(n)))       # vec(E_e)
+    F = np.zeros((2 * n, 2 * n, nx))
+    for k in range(nR):
+        F[:n, :n, 1 + k * ne:1 + (k + 1) * ne] = pt.phi[k] * E
+    off = 1 + nR * ne
+    for k in range(nS):
+        F[n:, n:, off + k * ne:off + (k + 1) * ne] = pt.psi[k] * E
+    f = np.block([[np.zeros((n, n)), np.eye(n)], [np.eye(n), np.zeros((n, n))]])
+    maps.append(("C", F.reshape(4 * n * n, nx), f.ravel(), 2 * n))
+    # R(p), S(p) alone (for the bound)
+    FR = np.zeros((n, n, nx))
+    for k in range(nR):
+        FR[:, :, 1 + k * ne:1 + (k + 1) * ne] = pt.phi[k] * E
+    FS = np.zeros((n, n, nx))
+    for k in range(nS):
+        FS[:, :, off + k * ne:off + (k + 1) * ne] = pt.psi[k] * E
+    maps.append(("Rb", FR.reshape(n * n, nx), np.zeros(n * n), n))
+    maps.append(("Sb", FS.reshape(n * n, nx), np.zeros(n * n), n))
+    return maps
+
+
+class _GridSDP:
+    """The gridded LMIs on a set of design points as one cvxpy problem: ``max t`` at a fixed ``gamma``.
+
+    ``t`` is the common margin (``L_R, L_S <= -t I``, coupling ``>= t I``,
+    ``t <= margin_cap``); it is free in sign, so ``t(gamma)`` is defined at every
+    ``gamma``, negative below the infimum and positive above it -- its root is
+    found by secant steps (:func:`_solve_grid`).  (A direct ``min gamma`` SDP ends
+    in Clarabel's NumericalError on the RTAC grids: the infimum is approached
+    only with growing ``R``, ``S``.)
+    """
+
+    def __init__(self, points, nR, nS, n, opt):
+        self.nR, self.nS, self.n = nR, nS, n
+        self.ne = n * (n + 1) // 2
+        nx = 1 + (nR + nS) * self.ne
+        self.x = cp.Variable(nx, name="x")
+        self.t = cp.Variable(name="t")
+        self.g = cp.Parameter(nonneg=True, name="gamma", value=1.0)
+        cons = [self.x[0] == self.g, self.t <= opt.margin_cap]
+        for pt in points:
+            for kind, F, f, m in _affine_maps(pt, nR, nS, n):
+                X = cp.reshape(F @ self.x + f, (m, m), order="C")
+                X = 0.5 * (X + X.T)
+                I = np.eye(m)
+                if kind in ("R", "S"):
+                    cons.append(X << -self.t * I)
+                elif kind == "C":
+                    cons.append(X >> self.t * I)
+                else:
+                    if kind == "Sb" and nS == 1 and pt is not points[0]:
+                        continue                        # constant S: one bound suffices
+                    cons.append(X << opt.rs_bound * I)
+        self.prob = cp.Problem(cp.Maximize(self.t), cons)
+
+    def margin(self, gamma, points, solver):
+        """``(t, R_k, S_k, numpy max eig over the design points, status)`` at ``gamma``."""
+        self.g.value = float(gamma)
+        st = solve_sdp(self.prob, solver)
+        if self.x.value is None or self.t.value is None:
+            return None, None, None, np.inf, st
+        Rk, Sk = self.unpack(self.x.value)
+        worst = max(max(pt.lmi_values(Rk, Sk, gamma)) for pt in points)
+        return float(self.t.value), Rk, Sk, float(worst), st
+
+    def unpack(self, x):
+        ne, n = self.ne, self.n
+        Rk = np.array([_sym_matrix(x[1 + k * ne:1 + (k + 1) * ne], n) for k in range(self.nR)])
+        off = 1 + self.nR * ne
+        Sk = np.array([_sym_matrix(x[off + k * ne:off + (k + 1) * ne], n) for k in range(self.nS)])
+        return Rk, Sk
+
+
+# --------------------------------------------------------------------------- certificate check
+@dataclass
+class CertificateReport:
+    """Result of :func:`check_certificate`.
+
+    Attributes
+    ----------
+    points : ndarray
+        Checked parameter values (rows).
+    max_eig : ndarray
+        Per point: the largest of (max eig of the R-LMIs, of the S-LMIs, minus min eig of the coupling).
+    ok : bool
+        All ``max_eig < 0``.
+    n_failed : int
+    worst : float
+        ``max(max_eig)``.
+    worst_point : ndarray
+    """
+
+    points: np.ndarray
+    max_eig: np.ndarray
+    ok: bool
+    n_failed: int
+    worst: float
+    worst_point: np.ndarray
+
+
+class _Context:
+    """Scalings, bases and plant evaluation shared by synthesis, check and controller."""
+
+    def __init__(self, problem: LPVGridProblem, opt: LPVGridOptions):
+        self.problem, self.opt = problem, opt
+        box = problem.box
+        P0 = problem.plant(box.centre)
+        pp0 = partition_plant(P0, problem.nmeas, problem.ncon)
+        self.n = pp0["n"]
+        self.sc = _Scaling(pp0, opt.frequency_scale, opt.state_scaling)
+        self.depends = sorted(set(problem.R_basis.depends_on) | set(problem.S_basis.depends_on))
+
+    def point(self, p):
+        pb = self.problem
+        pt = _Point(p, self.sc, pb.box, pb.R_basis, pb.S_basis, pb.rates, self.depends)
+        return pt.set_plant(pb.plant(pt.p), pb.nmeas, pb.ncon)
+
+
+def _check(ctx, Rk, Sk, gamma, points) -> CertificateReport:
+    vals = np.array([max(ctx.point(p).lmi_values(Rk, Sk, gamma)) for p in points])
+    i = int(np.argmax(vals))
+    return CertificateReport(points=np.asarray(points), max_eig=vals, ok=bool(np.all(vals < 0)),
+                             n_failed=int(np.sum(vals >= 0)), worst=float(vals[i]), worst_point=np.asarray(points[i]))
+
+
+def check_certificate(result: "LPVGridResult", points) -> CertificateReport:
+    """Re-check the LMI certificate ``(R(p), S(p), gamma)`` of ``result`` in numpy at ``points`` (rows of ``p``).
+
+    At each point the R-LMI and S-LMI are evaluated at every rate vertex of the
+    rate model and the coupling ``[[R, I], [I, S]]``; a point passes when all
+    largest eigenvalues are negative.  Gridding proves nothing between points:
+    the report says how many points were checked and the worst margin.
+    """
+    return _check(result._ctx, result.R_coefficients, result.S_coefficients, result.gamma, points)
+
+
+# --------------------------------------------------------------------------- controller
+class LPVGridController:
+    """The scheduled controller ``K(p)`` (and ``p_dot`` where the formulas need it).
+
+    ``matrices(p)`` returns ``(A_K, B_K, C_K, D_K)`` in physical units (``u = K y``,
+    positive feedback), cheap enough for an ODE right-hand side; ``frozen(p)``
+    the :class:`control.StateSpace`.  With an exact rate identity the rate is a
+    function of ``p`` and need not be given; with rate bounds (vertices) the
+    controller does not depend on ``p_dot`` when ``S`` or ``R`` is constant.
+    """
+
+    def __init__(self, ctx, Rk, Sk, gamma):
+        self._ctx, self.gamma = ctx, float(gamma)
+        self.Rk, self.Sk = Rk, Sk
+        pb = ctx.problem
+        n = ctx.n
+        self.order = n
+        self.R_constant = pb.R_basis.depends_on == ()
+        self.S_constant = pb.S_basis.depends_on == ()
+        # the fixed factor of M N^T = I - R S, from the box centre (SVD split)
+        pt0 = ctx.point(pb.box.centre)
+        R0, S0 = np.tensordot(pt0.phi, Rk, 1), np.tensordot(pt0.psi, Sk, 1)
+        U, sig, Vt = np.linalg.svd(np.eye(n) - R0 @ S0)
+        if sig.min() < 1e-10 * max(1.0, sig.max()):
+            raise SolverError("LPVGridController: I - R S is singular at the box centre; "
+                              "try a larger gamma_backoff")
+        self.fixed = "M" if (self.R_constant and not self.S_constant) else "N"
+        self.M0 = U * np.sqrt(sig)[None, :]
+        self.N0 = Vt.T * np.sqrt(sig)[None, :]
+
+    def _rate(self, p, p_dot):
+        """``p_dot`` as given, else the identity rate at ``p`` (zero for the other components)."""
+        rates = self._ctx.problem.rates
+        p = np.asarray(p, float)
+        if p_dot is not None:
+            return np.asarray(p_dot, float)
+        v = np.zeros_like(p)
+        if rates.identity is not None:
+            f = np.asarray(rates.identity(p), float).ravel()
+            for c in rates.identity_components:
+                v[c] = f[c]
+        return v
+
+    def transformed_lmi(self, p, p_dot=None):
+        """``(Psi, Gam, Lam, pt, R, S, R_dot, S_dot)``: the congruence-form closed-loop LMI at ``p`` (scaled)."""
+        ctx = self._ctx
+        pt = ctx.point(p)
+        d = pt.d
+        v = self._rate(p, p_dot) / ctx.sc.omega
+        R, S = np.tensordot(pt.phi, self.Rk, 1), np.tensordot(pt.psi, self.Sk, 1)
+        dR = np.tensordot(pt.dphi @ v, self.Rk, 1)
+        dS = np.tensordot(pt.dpsi @ v, self.Sk, 1)
+        n, m1, m2, p1, p2 = d["n"], d["m1"], d["m2"], d["p1"], d["p2"]
+        A, B1, B2, C1, C2, D11, D12, D21 = (d[k] for k in ("A", "B1", "B2", "C1", "C2", "D11", "D12", "D21"))
+        g = self.gamma
+        I, Z = np.eye, np.zeros
+        Psi = _sym(np.block([
+            [A @ R + R @ A.T - dR, A, B1, R @ C1.T],
+            [A.T, A.T @ S + S @ A + dS, S @ B1, C1.T],
+            [B1.T, B1.T @ S, -g * I(m1), D11.T],
+            [C1 @ R, C1, D11, -g * I(p1)]]))
+        Gam = np.block([[Z((n, n)), B2], [I(n), Z((n, m2))], [Z((m1, n)), Z((m1, m2))], [Z((p1, n)), D12]])
+        Lam = np.block([[I(n), Z((n, n)), Z((n, m1)), Z((n, p1))], [Z((p2, n)), C2, D21, Z((p2, p1))]])
+        return Psi, Gam, Lam, pt, R, S, dR, dS
+
+    def _MN(self, R, S, dR, dS):
+        n = R.shape[0]
+        IRS = np.eye(n) - R @ S
+        if self.fixed == "N":
+            N = self.N0
+            M = np.linalg.solve(N, IRS.T).T          # M N^T = I - R S
+            shift = -dS @ R                          # S R_dot + N M_dot^T with N constant
+        else:
+            M = self.M0
+            N = np.linalg.solve(M, IRS).T
+            shift = S @ dR                           # M constant
+        return M, N, shift
+
+    def matrices(self, p, p_dot=None):
+        """``(A_K, B_K, C_K, D_K)`` at ``p`` (physical units; ``p_dot`` only for rate bounds with both R, S varying).
+
+        Raises
+        ------
+        VerificationError
+            If no controller satisfying the closed-loop LMI is found at ``p``
+            (``p`` outside the region where the certificate holds).
+        """
+        Psi, Gam, Lam, pt, R, S, dR, dS = self.transformed_lmi(p, p_dot)
+        vertices = self._ctx.problem.rates.derivative_vertices(np.asarray(p, float), self._ctx.depends)
+        if p_dot is not None or len(vertices) == 1:
+            Th, lmax, _ = explicit_projection_solution(Psi, Gam, Lam, (self._ctx.opt.rho_factor, 10.0, 1.2, 100.0))
+            if Th is None or not lmax < 0:
+                raise VerificationError(
+                    f"LPVGridController: no controller satisfies the closed-loop LMI at p = {np.round(p, 6).tolist()} "
+                    f"(largest eigenvalue {lmax:.3g}); the certificate does not hold there: refine the grid.")
+        else:
+            Th = self._theta_vertices(p, vertices)
+        return self._from_theta(Th, pt, R, S, dR, dS)
+
+    def _theta_vertices(self, p, vertices):
+        """One ``Theta^`` for all rate vertices (small SDP)."""
+        mats = [self.transformed_lmi(p, v) for v in vertices]
+        Gam, Lam = mats[0][1], mats[0][2]
+        Th = cp.Variable((Gam.shape[1], Lam.shape[0]))
+        t = cp.Variable()
+        cons = [t <= 1.0, cp.norm(Th, "fro") <= 1e6]
+        for Psi, *_ in mats:
+            L = Psi + Gam @ Th @ Lam + (Gam @ Th @ Lam).T
+            cons.append(0.5 * (L + L.T) << -t * np.eye(L.shape[0]))
+        st = solve_sdp(cp.Problem(cp.Maximize(t), cons), self._ctx.opt.solver)
+        if Th.value is None:
+            raise SolverError(f"LPVGridController: controller SDP failed at p = {np.round(p, 6).tolist()} ({st})")
+        worst = max(float(np.linalg.eigvalsh(_sym(Psi + Gam @ Th.value @ Lam + (Gam @ Th.value @ Lam).T)).max())
+                    for Psi, *_ in mats)
+        if not worst < 0:
+            raise VerificationError(f"LPVGridController: no controller for all rate vertices at p = "
+                                    f"{np.round(p, 6).tolist()} (largest eigenvalue {worst:.3g}); refine the grid.")
+        return np.asarray(Th.value)
+
+    def _from_theta(self, Th, pt, R, S, dR, dS):
+        d, sc = pt.d, self._ctx.sc
+        n = d["n"]
+        M, N, shift = self._MN(R, S, dR, dS)
+        AK, BK, CK, DK = controller_from_transformed(Th[:n, :n] + shift, Th[:n, n:], Th[n:, :n], Th[n:, n:],
+                                                     d["A"], d["B2"], d["C2"], R, S, M, N)
+        # undo the io scaling (u = su u~, y~ = sy y) and the time scaling
+        BK = BK * sc.sy[None, :]
+        CK = CK * sc.su[:, None]
+        DK = DK * sc.su[:, None] * sc.sy[None, :]
+        w = sc.omega
+        AK, BK, CK = AK * w, BK * np.sqrt(w), CK * np.sqrt(w)
+        D22 = d["D22"] / sc.su[None, :] / sc.sy[:, None]
+        if np.any(D22 != 0):
+            # synthesized for y0 = y - D22 u: K = (I + K0 D22)^-1 K0 (state-space form)
+            F = np.linalg.inv(np.eye(DK.shape[0]) + DK @ D22)
+            AK, BK, CK, DK = (AK - BK @ D22 @ F @ CK, BK - BK @ D22 @ F @ DK, F @ CK, F @ DK)
+        return AK, BK, CK, DK
+
+    def frozen(self, p, p_dot=None) -> control.StateSpace:
+        """The LTI controller frozen at ``p`` (with the identity rate at ``p`` where there is one)."""
+        return control.ss(*self.matrices(p, p_dot))
+
+    def closed_loop_lmi_max_eig(self, p, p_dot=None) -> float:
+        """Largest eigenvalue of the transformed closed-loop LMI at ``(p, p_dot)`` for the controller at ``p``.
+
+        Negative means the closed-loop Lyapunov inequality with ``X_cl(p)`` holds there.
+        """
+        Psi, Gam, Lam, pt, R, S, dR, dS = self.transformed_lmi(p, p_dot)
+        vertices = self._ctx.problem.rates.derivative_vertices(np.asarray(p, float), self._ctx.depends)
+        if p_dot is None and len(vertices) > 1:
+            Th = self._theta_vertices(p, vertices)
+            return max(self._lmi_at(Th, p, v) for v in vertices)
+        Th, lmax, _ = explicit_projection_solution(Psi, Gam, Lam, (self._ctx.opt.rho_factor, 10.0, 1.2, 100.0))
+        return float(lmax) if Th is not None else np.inf
+
+    def _lmi_at(self, Th, p, v):
+        Psi, Gam, Lam, *_ = self.transformed_lmi(p, v)
+        G = Gam @ Th @ Lam
+        return float(np.linalg.eigvalsh(_sym(Psi + G + G.T)).max())
+
+
+# --------------------------------------------------------------------------- synthesis
+@dataclass
+class LPVGridResult:
+    """Result of :func:`lpv_grid_synthesis`.
+
+    Attributes
+    ----------
+    gamma : float
+        Level of the certificate ``(R(p), S(p))`` (``gamma_min (1 + gamma_backoff)``),
+        certified in numpy at every design and check point.
+    gamma_min : float
+        ``min gamma`` of the last design grid (solver value, used only to set ``gamma``).
+    controller : LPVGridController
+    design_points : ndarray
+        Final design grid (rows of ``p``).
+    R_coefficients, S_coefficients : ndarray
+        ``R_k``, ``S_k`` (scaled coordinates), shape ``(n_basis, n, n)``.
+    check : CertificateReport
+        The last certificate check (dense grid + random points).
+    history : list of dict
+        One record per refinement round: design points, gamma_min, margin, failed checks, times.
+    info : dict
+        Scalings, solver statuses, timings.
+    """
+
+    gamma: float
+    gamma_min: float
+    controller: LPVGridController
+    design_points: np.ndarray
+    R_coefficients: np.ndarray
+    S_coefficients: np.ndarray
+    check: CertificateReport
+    history: list
+    info: dict
+    _ctx: object = None
+
+
+def _solve_grid(ctx, points, opt, gamma_guess):
+    """Steps 2-3 on the given design points: root of the margin ``t(gamma)`` by secant steps, then the
+    certified point at ``gamma_1 = gamma_root (1 + gamma_backoff)``.
+
+    Returns ``(gamma_root, gamma_1, R_k, S_k, record)``; every accepted point has
+    all LMIs negative definite at every design point when recomputed in numpy.
+    """
+    pb = ctx.problem
+    t0 = time.perf_counter()
+    pts = [ctx.point(p) for p in points]
+    sdp = _GridSDP(pts, pb.R_basis.size, pb.S_basis.size, ctx.n, opt)
+    t_build = time.perf_counter() - t0
+    evals = []
+
+    def ev(g):
+        t, Rk, Sk, worst, st = sdp.margin(g, pts, opt.solver)
+        if t is None:
+            raise SolverError(f"lpv_grid_synthesis: margin SDP at gamma = {g:.6g} failed (status {st}); "
+                              "try solver='SCS' or another frequency_scale")
+        evals.append(dict(gamma=g, t=t, numpy_max_eig=worst, status=st))
+        return t, Rk, Sk, worst
+
+    ga = float(gamma_guess)
+    ta = ev(ga)[0]
+    gb = ga * (1.05 if ta < 0 else 0.98)
+    tb = ev(gb)[0]
+    root, accepted = None, None
+    for _ in range(12):
+        if tb == ta:
+            root = max(ga, gb) * 1.5 if max(ta, tb) <= 0 else min(ga, gb)
+        else:
+            root = gb - tb * (gb - ga) / (tb - ta)
+        lo, hi = min(ga, gb), max(ga, gb)
+        root = float(np.clip(root, lo / 2.0, hi * 4.0))
+        if not root > 0:
+            root = lo / 2.0
+        g1 = root * (1 + opt.gamma_backoff)
+        t1, Rk, Sk, worst = ev(g1)
+        if t1 > 0 and worst < 0:
+            accepted = (g1, Rk, Sk)
+            break
+        # keep the two most recent evaluations for the next secant step
+        ga, ta, gb, tb = gb, tb, g1, t1
+        if ta == tb and ga == gb:
+            break
+        if g1 > 1e8:
+            break
+    if accepted is None:
+        if max(e["gamma"] for e in evals) > 1e8 or all(e["t"] <= 0 for e in evals):
+            raise InfeasibleError(
+                f"lpv_grid_synthesis: the gridded LMIs have no positive margin on {len(points)} design points "
+                f"for gamma up to {max(e['gamma'] for e in evals):.4g} (R, S <= rs_bound = {opt.rs_bound:g}): "
+                "the rate bounds are too large for these Lyapunov bases. Try smaller rate bounds, richer "
+                "bases, or a larger rs_bound.")
+        raise SolverError(
+            f"lpv_grid_synthesis: no solver point passed the numpy check on the design grid (last: gamma = "
+            f"{evals[-1]['gamma']:.6g}, margin {evals[-1]['t']:.3g}, numpy max eig "
+            f"{evals[-1]['numpy_max_eig']:.3g}); try a larger gamma_backoff or solver='SCS'")
+    g1, Rk, Sk = accepted
+    rec = dict(design_points=len(points), gamma_root=root, gamma=g1, margin=evals[-1]["t"],
+               design_max_eig=evals[-1]["numpy_max_eig"], solves=len(evals), evaluations=evals,
+               time_build=t_build, time_solve=time.perf_counter() - t0 - t_build)
+    return root, g1, Rk, Sk, rec
+
+
+def _add_points(design, report, max_added, box):
+    """The worst failing check points (at most ``max_added``, not already in the design grid)."""
+    bad = np.flatnonzero(report.max_eig >= 0)
+    order = bad[np.argsort(-report.max_eig[bad])]
+    h = box.half_width
+    new = []
+    for i in order:
+        p = report.points[i]
+        if all(np.max(np.abs((p - q) / h)) > 1e-9 for q in list(design) + new):
+            new.append(p)
+        if len(new) >= max_added:
+            break
+    return np.vstack([design] + [np.atleast_2d(q) for q in new]) if new else design
+
+
+def lpv_grid_synthesis(problem: LPVGridProblem, options: LPVGridOptions | None = None) -> LPVGridResult:
+    """Gridded LPV H-infinity synthesis with parameter-dependent Lyapunov matrices (module docstring).
+
+    Parameters
+    ----------
+    problem : LPVGridProblem
+    options : LPVGridOptions, optional
+
+    Returns
+    -------
+    LPVGridResult
+        ``result.check.ok`` tells whether the certificate passed the dense check
+        within ``max_refinements`` rounds (it is returned either way; callers
+        that need a certified controller must test it).
+
+    Raises
+    ------
+    InfeasibleError
+        The gridded LMIs are infeasible (rates too large for the bases).
+    SolverError
+        The SDP solver failed or its point fails the numpy check on the design grid.
+    """
+    opt = options or LPVGridOptions()
+    t_start = time.perf_counter()
+    ctx = _Context(problem, opt)
+    box = problem.box
+    if problem.given_grid is not None:
+        design = problem.given_grid
+        checks = problem.given_grid
+    else:
+        design = tensor_grid(box, opt.grid)
+        checks = check_points(box, opt.check_grid, opt.check_random, opt.seed)
+    history = []
+    guess = opt.gamma_guess
+    for it in range(opt.max_refinements + 1):
+        gmin, g1, Rk, Sk, rec = _solve_grid(ctx, design, opt, guess)
+        guess = g1
+        t0 = time.perf_counter()
+        report = _check(ctx, Rk, Sk, g1, checks)
+        rec.update(check_points=len(checks), check_failed=report.n_failed, check_worst=report.worst,
+                   time_check=time.perf_counter() - t0)
+        history.append(rec)
+        if report.ok or problem.given_grid is not None or it == opt.max_refinements:
+            break
+        design = _add_points(design, report, opt.max_added, box)
+    controller = LPVGridController(ctx, Rk, Sk, g1)
+    info = dict(state_scaling=ctx.sc.t, u_scaling=ctx.sc.su, y_scaling=ctx.sc.sy, frequency_scale=ctx.sc.omega,
+                rate_model=problem.rates.kind, R_basis=problem.R_basis.labels(box.names),
+                S_basis=problem.S_basis.labels(box.names), time_total=time.perf_counter() - t_start)
+    return LPVGridResult(gamma=g1, gamma_min=gmin, controller=controller, design_points=np.asarray(design),
+                         R_coefficients=Rk, S_coefficients=Sk, check=report, history=history, info=info, _ctx=ctx)
+
+
+# --------------------------------------------------------------------------- frozen verification
+def verify_frozen_controllers(result: LPVGridResult, points, *, rtol: float = 1e-6) -> dict:
+    """Frozen closed loops ``F_l(P(p), K(p))`` at ``points``: internal stability and H-infinity norm.
+
+    The norm is computed by SLICOT AB13DD (``control.linfnorm``) and a second
+    method (:func:`~lmicontrol.analysis.verify.verify_controller`); the
+    closed-loop LMI of the reconstructed controller is also evaluated.
+
+    Returns
+    -------
+    dict
+        ``n_points``, ``all_stable``, ``worst_norm``, ``worst_point``, ``n_above_gamma``
+        (norm > gamma (1 + rtol)), ``norms`` (array), ``closed_loop_lmi_worst`` and ``failures``
+        (list of (p, message) for points where the check could not be done).
+    """
+    pb = result._ctx.problem
+    K = result.controller
+    norms, lmis, failures, stable = [], [], [], []
+    for p in np.asarray(points, float):
+        try:
+            Kp = K.frozen(p)
+        except (VerificationError, SolverError) as exc:
+            failures.append((p.tolist(), str(exc)))
+            norms.append(np.inf)
+            stable.append(False)
+            continue
+        ver = verify_controller(pb.plant(p), Kp, pb.nmeas, pb.ncon, result.gamma, rtol=rtol,
+                                raise_on_failure=False)
+        stable.append(ver["stable"])
+        norms.append(ver["verified_norm"])
+        if not ver["ok"] and ver["stable"] and ver["verified_norm"] <= result.gamma * (1 + rtol):
+            failures.append((p.tolist(), ver["message"]))
+        lmis.append(K.closed_loop_lmi_max_eig(p))
+    norms = np.asarray(norms)
+    i = int(np.argmax(norms))
+    return dict(n_points=len(norms), all_stable=bool(all(stable)), worst_norm=float(norms[i]),
+                worst_point=np.asarray(points)[i].tolist(),
+                n_above_gamma=int(np.sum(norms > result.gamma * (1 + rtol))), norms=norms,
+                closed_loop_lmi_worst=float(max(lmis)) if lmis else np.nan, failures=failures)
