@@ -29,10 +29,12 @@ import time
 from pathlib import Path
 
 import numpy as np
+import control
 
 from lmicontrol.case_studies import design_weights, rtac
 from lmicontrol.config import load_config
 from lmicontrol.errors import ConfigError, LmiControlError
+from lmicontrol.lft import close_constant_feedback
 from lmicontrol.lpv_plants import rtac_lft_plant
 from lmicontrol.models import RTACParameters
 from lmicontrol.synthesis.lpv_grid import (LPVGridOptions, LPVGridProblem, PolynomialBasis, RateModel,
@@ -91,7 +93,15 @@ def rtac_lpv_problem(config: dict, rate_model: str | None = None, nu2: float | N
         rates = RateModel(description="no rate information (constant R, S)")
     else:
         raise ConfigError(f"designs/rtac_lpv/rate_model must be identity, bounds or none, not {kind!r}")
-    problem = LPVGridProblem(plant=lft.frozen, box=box, nmeas=design.nmeas, ncon=design.ncon,
+    A, B, C, D = control.ssdata(lft.plant)
+    r = lft.r
+    keep_in, keep_out = list(range(r, B.shape[1])), list(range(r, C.shape[0]))
+
+    def frozen(p):
+        """Frozen generalized plant ``F_u(P, Theta(p))`` as ``(A, B, C, D)`` (exact, matrix level)."""
+        return close_constant_feedback(A, B, C, D, list(range(r)), list(range(r)), lft.theta(p), keep_in, keep_out)
+
+    problem = LPVGridProblem(plant=frozen, box=box, nmeas=design.nmeas, ncon=design.ncon,
                              R_basis=R_basis, S_basis=S_basis, rates=rates)
     o = spec["synthesis"]
     opts = LPVGridOptions(grid=tuple(o["grid"]), check_grid=tuple(spec["check"]["grid"]),

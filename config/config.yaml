@@ -181,7 +181,7 @@ designs:
       frozen_grid: [10, 10]
       frozen_random: 100
     rate_sweep:            # figure extra_rtac_lpv_rates: gamma against nu2 (generic bounds)
-      nu2: [0.0, 2.0, 5.0, 20.0, 100.0, 200.0]
+      nu2: [2.0, 5.0, 20.0, 100.0, 200.0]
       grid: [5, 5]
       max_refinements: 4
       check_grid: [21, 21]

@@ -247,10 +247,13 @@ class RateModel:
             else:
                 nu = self.bounds[i]
                 choices.append([-nu, nu] if nu > 0 else [0.0])
-        verts = np.array(list(itertools.product(*choices)), float).reshape(-1, K)
+        if all(len(c) == 1 for c in choices):
+            verts = np.array([[c[0] for c in choices]])
+        else:
+            verts = np.array(list(itertools.product(*choices)), float).reshape(-1, K)
         if self.include_frozen and np.any(verts != 0):
             verts = np.vstack([verts, np.zeros((1, K))])
-        return np.unique(verts, axis=0)
+        return verts
 
 
 @dataclass
@@ -260,7 +263,8 @@ class LPVGridProblem:
     Attributes
     ----------
     plant : callable or sequence of (p, control.StateSpace)
-        ``plant(p) -> control.StateSpace`` (inputs ``[w, u]``, outputs ``[z, y]``),
+        ``plant(p) -> control.StateSpace`` or ``(A, B, C, D)`` (inputs ``[w, u]``,
+        outputs ``[z, y]``; the tuple form is faster inside an ODE right-hand side),
         or a fixed grid of frozen plants (then no refinement beyond those points).
     box : ParameterBox
     nmeas, ncon : int
@@ -415,6 +419,18 @@ def _null(M):
     return sla.null_space(M, rcond=1e-10)
 
 
+def _partition(P, nmeas, ncon):
+    """:func:`~lmicontrol.analysis.verify.partition_plant` for a StateSpace or an ``(A, B, C, D)`` tuple."""
+    if isinstance(P, tuple):
+        A, B, C, D = (np.asarray(M, float) for M in P)
+        p, m = D.shape
+        m1, p1 = m - ncon, p - nmeas
+        return dict(A=A, B1=B[:, :m1], B2=B[:, m1:], C1=C[:p1], C2=C[p1:], D11=D[:p1, :m1],
+                    D12=D[:p1, m1:], D21=D[p1:, :m1], D22=D[p1:, m1:], n=A.shape[0], m1=m1, m2=ncon,
+                    p1=p1, p2=nmeas)
+    return partition_plant(P, nmeas, ncon)
+
+
 class _Scaling:
     """Constant scalings: time ``s -> s/omega``, states ``x = diag(t) x~``, ``u = diag(su) u~``, ``y = diag(sy) y~``."""
 
@@ -467,32 +483,36 @@ class _Point:
         # rates in scaled time: d/dtau = (1/omega) d/dt
         self.rates = rates.derivative_vertices(self.p, depends) / sc.omega
 
-    def set_plant(self, P, nmeas, ncon):
-        pp = partition_plant(P, nmeas, ncon)
-        d = self.sc.apply(pp)
+    def set_plant(self, P, nmeas, ncon, projections=True):
+        """Scaled plant blocks at ``p``; with ``projections`` also the data of the R- and S-LMIs."""
+        d = self.sc.apply(_partition(P, nmeas, ncon))
         self.d = d
+        if not projections:
+            return self
         n, m1, p1 = d["n"], d["m1"], d["p1"]
-        NR = _null(np.hstack([d["B2"].T, d["D12"].T]))
-        NS = _null(np.hstack([d["C2"], d["D21"]]))
-        Nr = sla.block_diag(NR, np.eye(m1))          # acts on [x; z; w]
-        Ns = sla.block_diag(NS, np.eye(p1))          # acts on [x; w; z]
-        Jr = np.vstack([np.eye(n), np.zeros((p1 + m1, n))])
-        Qr = np.vstack([d["A"], d["C1"], np.zeros((m1, n))])
-        Br = np.block([[np.zeros((n, n)), np.zeros((n, p1)), d["B1"]],
-                       [np.zeros((p1, n)), np.zeros((p1, p1)), d["D11"]],
-                       [d["B1"].T, d["D11"].T, np.zeros((m1, m1))]])
-        Gr = sla.block_diag(np.zeros((n, n)), -np.eye(p1 + m1))
-        Js = np.vstack([np.eye(n), np.zeros((m1 + p1, n))])
-        Qs = np.vstack([d["A"].T, d["B1"].T, np.zeros((p1, n))])
-        Bs = np.block([[np.zeros((n, n)), np.zeros((n, m1)), d["C1"].T],
-                       [np.zeros((m1, n)), np.zeros((m1, m1)), d["D11"].T],
-                       [d["C1"], d["D11"], np.zeros((p1, p1))]])
-        Gs = sla.block_diag(np.zeros((n, n)), -np.eye(m1 + p1))
-        # L_R = c0r + g cgr + a R q^T + q R a^T - a R_dot a^T   (and L_S with + S_dot)
-        self.ar, self.qr = Nr.T @ Jr, Nr.T @ Qr
-        self.c0r, self.cgr = Nr.T @ Br @ Nr, Nr.T @ Gr @ Nr
-        self.as_, self.qs = Ns.T @ Js, Ns.T @ Qs
-        self.c0s, self.cgs = Ns.T @ Bs @ Ns, Ns.T @ Gs @ Ns
+        NR = _null(np.hstack([d["B2"].T, d["D12"].T]))     # (n + p1) x r1
+        NS = _null(np.hstack([d["C2"], d["D21"]]))         # (n + m1) x r2
+        r1, r2 = NR.shape[1], NS.shape[1]
+        # L_R = c0r + g cgr + a R q^T + q R a^T - a R_dot a^T with [N_R 0; 0 I] applied to
+        # [[A R + R A^T - R_dot, R C1^T, B1], [C1 R, -g I, D11], [B1^T, D11^T, -g I]]
+        self.ar = np.vstack([NR[:n].T, np.zeros((m1, n))])
+        self.qr = np.vstack([NR.T @ np.vstack([d["A"], d["C1"]]), np.zeros((m1, n))])
+        self.c0r = np.zeros((r1 + m1, r1 + m1))
+        self.c0r[:r1, r1:] = NR.T @ np.vstack([d["B1"], d["D11"]])
+        self.c0r[r1:, :r1] = self.c0r[:r1, r1:].T
+        self.cgr = np.zeros_like(self.c0r)
+        self.cgr[:r1, :r1] = -NR[n:].T @ NR[n:]
+        self.cgr[r1:, r1:] = -np.eye(m1)
+        # L_S = c0s + g cgs + a S q^T + q S a^T + a S_dot a^T with [N_S 0; 0 I] applied to
+        # [[A^T S + S A + S_dot, S B1, C1^T], [B1^T S, -g I, D11^T], [C1, D11, -g I]]
+        self.as_ = np.vstack([NS[:n].T, np.zeros((p1, n))])
+        self.qs = np.vstack([NS.T @ np.vstack([d["A"].T, d["B1"].T]), np.zeros((p1, n))])
+        self.c0s = np.zeros((r2 + p1, r2 + p1))
+        self.c0s[:r2, r2:] = NS.T @ np.vstack([d["C1"].T, d["D11"].T])
+        self.c0s[r2:, :r2] = self.c0s[:r2, r2:].T
+        self.cgs = np.zeros_like(self.c0s)
+        self.cgs[:r2, :r2] = -NS[n:].T @ NS[n:]
+        self.cgs[r2:, r2:] = -np.eye(p1)
         return self
 
     # numpy evaluation (certificate check)
@@ -671,15 +691,15 @@ class _Context:
         self.problem, self.opt = problem, opt
         box = problem.box
         P0 = problem.plant(box.centre)
-        pp0 = partition_plant(P0, problem.nmeas, problem.ncon)
+        pp0 = _partition(P0, problem.nmeas, problem.ncon)
         self.n = pp0["n"]
         self.sc = _Scaling(pp0, opt.frequency_scale, opt.state_scaling)
         self.depends = sorted(set(problem.R_basis.depends_on) | set(problem.S_basis.depends_on))
 
-    def point(self, p):
+    def point(self, p, projections=True):
         pb = self.problem
         pt = _Point(p, self.sc, pb.box, pb.R_basis, pb.S_basis, pb.rates, self.depends)
-        return pt.set_plant(pb.plant(pt.p), pb.nmeas, pb.ncon)
+        return pt.set_plant(pb.plant(pt.p), pb.nmeas, pb.ncon, projections)
 
 
 def _check(ctx, Rk, Sk, gamma, points) -> CertificateReport:
@@ -746,7 +766,7 @@ class LPVGridController:
     def transformed_lmi(self, p, p_dot=None):
         """``(Psi, Gam, Lam, pt, R, S, R_dot, S_dot)``: the congruence-form closed-loop LMI at ``p`` (scaled)."""
         ctx = self._ctx
-        pt = ctx.point(p)
+        pt = ctx.point(p, projections=False)
         d = pt.d
         v = self._rate(p, p_dot) / ctx.sc.omega
         R, S = np.tensordot(pt.phi, self.Rk, 1), np.tensordot(pt.psi, self.Sk, 1)
@@ -790,7 +810,7 @@ class LPVGridController:
         Psi, Gam, Lam, pt, R, S, dR, dS = self.transformed_lmi(p, p_dot)
         vertices = self._ctx.problem.rates.derivative_vertices(np.asarray(p, float), self._ctx.depends)
         if p_dot is not None or len(vertices) == 1:
-            Th, lmax, _ = explicit_projection_solution(Psi, Gam, Lam, (self._ctx.opt.rho_factor, 10.0, 1.2, 100.0))
+            Th, lmax = self._explicit(Psi, Gam, Lam)
             if Th is None or not lmax < 0:
                 raise VerificationError(
                     f"LPVGridController: no controller satisfies the closed-loop LMI at p = {np.round(p, 6).tolist()} "
@@ -852,8 +872,15 @@ class LPVGridController:
         if p_dot is None and len(vertices) > 1:
             Th = self._theta_vertices(p, vertices)
             return max(self._lmi_at(Th, p, v) for v in vertices)
-        Th, lmax, _ = explicit_projection_solution(Psi, Gam, Lam, (self._ctx.opt.rho_factor, 10.0, 1.2, 100.0))
+        Th, lmax = self._explicit(Psi, Gam, Lam)
         return float(lmax) if Th is not None else np.inf
+
+    def _explicit(self, Psi, Gam, Lam):
+        """Explicit projection-lemma solution at ``rho_factor`` (continuous in ``p``); other factors if it fails."""
+        Th, lmax, _ = explicit_projection_solution(Psi, Gam, Lam, (self._ctx.opt.rho_factor,))
+        if Th is None or not lmax < 0:
+            Th, lmax, _ = explicit_projection_solution(Psi, Gam, Lam, (10.0, 1.2, 100.0, 1e3))
+        return Th, lmax
 
     def _lmi_at(self, Th, p, v):
         Psi, Gam, Lam, *_ = self.transformed_lmi(p, v)
@@ -1057,7 +1084,9 @@ def verify_frozen_controllers(result: LPVGridResult, points, *, rtol: float = 1e
             norms.append(np.inf)
             stable.append(False)
             continue
-        ver = verify_controller(pb.plant(p), Kp, pb.nmeas, pb.ncon, result.gamma, rtol=rtol,
+        Pp = pb.plant(p)
+        Pp = control.ss(*Pp) if isinstance(Pp, tuple) else Pp
+        ver = verify_controller(Pp, Kp, pb.nmeas, pb.ncon, result.gamma, rtol=rtol,
                                 raise_on_failure=False)
         stable.append(ver["stable"])
         norms.append(ver["verified_norm"])
