@@ -85,7 +85,7 @@ from .lmi_tools import controller_from_transformed, explicit_projection_solution
 
 __all__ = ["PolynomialBasis", "RateModel", "LPVGridProblem", "LPVGridOptions", "LPVGridResult",
            "LPVGridController", "CertificateReport", "lpv_grid_synthesis", "check_certificate",
-           "verify_frozen_controllers", "tensor_grid", "check_points", "solve_sdp"]
+           "verify_frozen_controllers", "frozen_lti_bound", "tensor_grid", "check_points", "solve_sdp"]
 
 
 # --------------------------------------------------------------------------- problem description
@@ -128,7 +128,7 @@ class PolynomialBasis:
         if unknown:
             raise ConfigError(f"PolynomialBasis: unknown parameter(s) {sorted(unknown)}; known: {names}")
         ranges = [range(int(degrees.get(nm, 0)) + 1) for nm in names]
-        return cls(tuple(sorted(itertools.product(*ranges), key=lambda e: (sum(e), e))))
+        return cls(tuple(sorted(itertools.product(*ranges), key=lambda e: (sum(e), tuple(-x for x in e)))))
 
     @property
     def size(self) -> int:
@@ -1099,3 +1099,59 @@ def verify_frozen_controllers(result: LPVGridResult, points, *, rtol: float = 1e
                 worst_point=np.asarray(points)[i].tolist(),
                 n_above_gamma=int(np.sum(norms > result.gamma * (1 + rtol))), norms=norms,
                 closed_loop_lmi_worst=float(max(lmis)) if lmis else np.nan, failures=failures)
+
+
+# --------------------------------------------------------------------------- frozen LTI lower bound
+def frozen_lti_bound(problem: LPVGridProblem, points, *, frequency_scale: float = 1.0, **hinf_options) -> dict:
+    """Largest frozen LTI-optimal gamma over ``points``: no scheduled controller beats it.
+
+    At each point the H-infinity optimum of the frozen plant ``P(p)`` is bracketed
+    by :func:`lmicontrol.synthesis.hinf_lmi.hinfsyn_lmi` (certified feasible
+    ``gamma_lmi``, solver-infeasible ``gamma_lower``; the controller is verified
+    there).  A constant ``p`` is an admissible trajectory whenever ``p_dot = 0`` is
+    allowed by the rate model -- with an identity only where ``identity(p) = 0``
+    (RTAC: ``p2 = 0``), which ``admissible`` marks.
+
+    Parameters
+    ----------
+    frequency_scale : float
+        Time scaling ``s -> s / omega_s`` of each frozen plant (does not change its norms).
+    hinf_options
+        Passed to ``hinfsyn_lmi``.
+
+    Returns
+    -------
+    dict
+        ``points``, ``gamma_lmi`` and ``gamma_lower`` (arrays, NaN where the synthesis failed),
+        ``admissible`` (bool array), ``bound`` (max ``gamma_lower`` over admissible points),
+        ``bound_all`` (over all points), ``argmax`` (point of ``bound``), ``failures`` (list of (p, error)).
+    """
+    from .hinf_lmi import hinfsyn_lmi
+    from ..errors import LmiControlError
+    pts = np.asarray(points, float)
+    rates = problem.rates
+    glmi, glow, adm, failures = [], [], [], []
+    w = float(frequency_scale)
+    for p in pts:
+        P = problem.plant(p)
+        A, B, C, D = P if isinstance(P, tuple) else control.ssdata(P)
+        Ps = control.ss(A / w, B / np.sqrt(w), C / np.sqrt(w), D)
+        try:
+            res = hinfsyn_lmi(Ps, problem.nmeas, problem.ncon, **hinf_options)
+            glmi.append(res.gamma_lmi)
+            glow.append(res.info.get("gamma_lower", res.gamma_lmi))
+        except LmiControlError as exc:
+            glmi.append(np.nan); glow.append(np.nan)
+            failures.append((p.tolist(), f"{type(exc).__name__}: {str(exc)[:200]}"))
+        ok = True
+        if rates.identity is not None:
+            f = np.asarray(rates.identity(p), float)
+            ok = bool(np.all(np.abs(f[list(rates.identity_components)]) == 0))
+        adm.append(ok)
+    glmi, glow, adm = np.array(glmi), np.array(glow), np.array(adm)
+    sel = np.where(adm & np.isfinite(glow))[0]
+    i = int(sel[np.argmax(glow[sel])]) if sel.size else None
+    return dict(points=pts, gamma_lmi=glmi, gamma_lower=glow, admissible=adm,
+                bound=float(glow[i]) if i is not None else np.nan,
+                bound_all=float(np.nanmax(glow)) if np.any(np.isfinite(glow)) else np.nan,
+                argmax=pts[i].tolist() if i is not None else None, failures=failures)
