@@ -64,7 +64,7 @@ import control
 import cvxpy as cp
 
 from ..errors import InfeasibleError, NotStabilizableError, SolverError, VerificationError
-from ..analysis.verify import closed_loop, partition_plant, verify_controller
+from ..analysis.verify import closed_loop, frequency_sweep_norm, partition_plant, verify_controller
 from .lmi_tools import controller_from_transformed, explicit_projection_solution
 
 __all__ = ["hinfsyn_lmi", "HinfSynthesisResult", "check_stabilizable_detectable"]
@@ -633,6 +633,7 @@ def hinfsyn_lmi(P, nmeas: int, ncon: int, *, gamma: float | None = None, gamma_r
             continue
         ver = verify_controller(P, K, nmeas, ncon, gamma_1, rtol=verify_rtol, crosscheck=verify_crosscheck,
                                 raise_on_failure=False)
+        ver = _recheck_stiff(P, K, nmeas, ncon, gamma_1, verify_rtol, ver)
         if ver["ok"]:
             break
         failures.append(f"gamma = {gamma_1:.6g}: {ver['message']}")
@@ -652,6 +653,29 @@ def hinfsyn_lmi(P, nmeas: int, ncon: int, *, gamma: float | None = None, gamma_r
     return HinfSynthesisResult(controller=K, gamma=gamma_1, gamma_lmi=gamma_lmi, order=k,
                                verified_norm=ver["verified_norm"],
                                closed_loop=closed_loop(P, K, nmeas, ncon), info=info)
+
+
+def _recheck_stiff(P, K, nmeas, ncon, gamma_1, verify_rtol, ver, crosscheck_rtol=1e-3):
+    """Second norm computation by the refined frequency sweep when the Hamiltonian bisection fell below AB13DD.
+
+    With ``D12 = 0`` (no control penalty, e.g. the RTAC of section 6.4) the
+    controller has poles ~1e5 times faster than the closed-loop peak; rounding
+    (``eps ||H||``) then moves the imaginary-axis eigenvalues of the Hamiltonian
+    off the axis by more than its test threshold, the bisection stops below the
+    norm and :func:`verify_controller` rejects a valid controller.  A sweep can
+    only under-estimate the norm, so agreement with AB13DD within
+    ``crosscheck_rtol`` and both ``<= gamma_1 (1 + verify_rtol)`` is accepted.
+    """
+    ham, lin = ver.get("norm_hamiltonian"), ver.get("norm_linfnorm")
+    if ver["ok"] or not ver["stable"] or ham is None or lin is None or not ham < lin:
+        return ver
+    g_x = frequency_sweep_norm(closed_loop(P, K, nmeas, ncon), extra_frequencies=[ver["peak_frequency"]])
+    norm = max(lin, g_x)
+    if abs(lin - g_x) > crosscheck_rtol * norm or norm > gamma_1 * (1 + verify_rtol):
+        return ver
+    return dict(ver, ok=True, message="", norm_sweep=g_x, verified_norm=norm,
+                norm_method="max(linfnorm, refined frequency sweep) (Hamiltonian bisection "
+                            f"{ham:.6g} below both: stiff closed loop)")
 
 
 def _reconstruct(sc, pp, Rv, Sv, gamma_1, lmi_margin, order_tol, reconstruction, solver, fallback, info):
