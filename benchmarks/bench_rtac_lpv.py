@@ -38,7 +38,8 @@ from lmicontrol.lft import close_constant_feedback
 from lmicontrol.lpv_plants import rtac_lft_plant
 from lmicontrol.models import RTACParameters
 from lmicontrol.synthesis.lpv_grid import (LPVGridOptions, LPVGridProblem, PolynomialBasis, RateModel,
-                                           check_certificate, check_points, lpv_grid_synthesis, tensor_grid,
+                                           check_certificate, check_points, frozen_lti_bound, lpv_grid_synthesis,
+                                           tensor_grid,
                                            verify_frozen_controllers)
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -127,6 +128,9 @@ def rtac_lpv_design(config: dict) -> dict:
     spec = config["designs"]["rtac_lpv"]["check"]
     fpts = check_points(problem.box, spec["frozen_grid"], int(spec["frozen_random"]), int(spec["seed"]) + 1)
     frozen = verify_frozen_controllers(result, fpts)
+    # constant trajectories (p_dot = 0) are admissible only where the identity gives p1_dot = 0, i.e. p2 = 0
+    adm = np.array([problem.rates.identity is None or problem.rates.include_frozen or p[1] == 0 for p in fpts])
+    frozen_adm = verify_frozen_controllers(result, fpts[adm]) if adm.any() else None
     t_all = time.perf_counter() - t0
     summary = dict(gamma=result.gamma, gamma_min=result.gamma_min, rate_model=problem.rates.description,
                    design_grid_points=int(len(result.design_points)), check_points=int(len(result.check.points)),
@@ -134,6 +138,9 @@ def rtac_lpv_design(config: dict) -> dict:
                    frozen_points=frozen["n_points"], frozen_all_stable=frozen["all_stable"],
                    frozen_worst_norm=frozen["worst_norm"], frozen_above_gamma=frozen["n_above_gamma"],
                    frozen_closed_loop_lmi_worst=frozen["closed_loop_lmi_worst"],
+                   frozen_admissible_points=int(adm.sum()),
+                   frozen_admissible_worst_norm=frozen_adm["worst_norm"] if frozen_adm else None,
+                   frozen_admissible_all_stable=frozen_adm["all_stable"] if frozen_adm else None,
                    order=result.controller.order, R_basis=result.info["R_basis"], S_basis=result.info["S_basis"],
                    time_synthesis=t_syn, time_total=t_all,
                    refinements=[{k: v for k, v in h.items() if k != "status"} for h in result.history])
@@ -167,6 +174,55 @@ def rtac_lpv_rate_sweep(config: dict, nu2_values=None) -> list:
     return out
 
 
+def rtac_lpv_simulation(config: dict, controller, run: str) -> dict:
+    """Nonlinear RTAC run ``designs/rtac_gs/simulations/<run>`` (Figures 6.11-6.15) with the LPV controller.
+
+    ``controller`` has ``matrices(p) -> (A_K, B_K, C_K, D_K)`` (an
+    :class:`~lmicontrol.synthesis.lpv_grid.LPVGridController` or its
+    :meth:`tabulate` table); it is scheduled by the measured
+    ``p(x) = [cos theta, theta_dot sin theta]`` as in ``workflow/scripts/rtac_gs_simulation.py``.
+    Returns ``(result, metrics)``.
+    """
+    from lmicontrol.analysis.responses import settling_time
+    from lmicontrol.simulation import ScheduledController, simulate_closed_loop
+    gs = config["designs"]["rtac_gs"]
+    spec, integ = gs["simulations"][run], gs["integration"]
+    model = rtac(config)
+    bounds = config["rtac"]["gs_parameter_bounds"]
+    lo, hi = np.array([bounds["p1"][0], bounds["p2"][0]]), np.array([bounds["p1"][1], bounds["p2"][1]])
+    x0 = np.zeros(4)
+    if spec["disturbance"] == "sine":
+        def disturbance(t):
+            return spec["amplitude"] * np.sin(spec["omega"] * t)
+    elif spec["disturbance"] == "impulse":
+        E, _, _ = model.descriptor_matrices(np.cos(x0[0]), 0.0)
+        x0[2:] = np.linalg.solve(E[2:, 2:], [0.0, spec["amplitude"]])
+
+        def disturbance(t):
+            return 0.0
+    else:
+        raise ConfigError(f"unknown disturbance {spec['disturbance']!r}")
+    scheduled = ScheduledController(controller.matrices, lambda t, x, y: model.scheduling_parameters(x),
+                                    name="rtac_lpv")
+    result = simulate_closed_loop(
+        lambda t, x, v: model.vector_field(x, v), scheduled, x0=x0, t_final=spec["t_final"],
+        output=lambda t, x: x[:2], controller_input=lambda t, y: y,
+        plant_input=lambda t, u: np.array([disturbance(t), u[0]]),
+        method=integ["method"], dt=integ["dt"], iteration=integ.get("iteration", "fixed-point"),
+        record=lambda t, x, y: model.scheduling_parameters(x),
+        admissible=lambda t, x, y: bool(np.all(model.scheduling_parameters(x) >= lo - 1e-12)
+                                        and np.all(model.scheduling_parameters(x) <= hi + 1e-12)))
+    theta, z, torque, p = result.y[0], result.y[1], result.u[0], result.recorded
+    metrics = dict(peak_theta_deg=float(np.rad2deg(np.max(np.abs(theta)))), peak_z_cm=float(100 * np.max(np.abs(z))),
+                   peak_torque=float(np.max(np.abs(torque))), p1_range=[float(p[0].min()), float(p[0].max())],
+                   p2_range=[float(p[1].min()), float(p[1].max())],
+                   p2_rate_max=float(np.max(np.abs(np.diff(p[1]) / np.diff(result.t)))),
+                   inside_design_box=bool(np.all(result.admissible)))
+    if spec["disturbance"] == "impulse":
+        metrics["settling_time_s"] = max(settling_time(result.t, theta, 0.0), settling_time(result.t, z, 0.0))
+    return result, metrics
+
+
 def _main(argv):
     config = load_config(ROOT / "config" / "config.yaml")
     what = argv[1] if len(argv) > 1 else "design"
@@ -176,6 +232,32 @@ def _main(argv):
     elif what == "rates":
         for row in rtac_lpv_rate_sweep(config):
             print(json.dumps(row, default=float))
+    elif what == "simulate":
+        d = rtac_lpv_design(config)
+        table_sizes = config["designs"]["rtac_lpv"]["simulation_table"]
+        t0 = time.perf_counter()
+        table = d["result"].controller.tabulate(table_sizes)
+        t_tab = time.perf_counter() - t0
+        K = d["result"].controller
+        rng = np.random.default_rng(3)
+        pts = d["problem"].box.denormalize(d["problem"].box.sample_normalized(500, rng))
+        worst = max(K.closed_loop_lmi_max_eig_of(p, table.matrices(p)) for p in pts)
+        print(json.dumps(dict(gamma=d["result"].gamma, table=table_sizes, time_table=t_tab,
+                              table_closed_loop_lmi_worst_500_random=worst), default=float))
+        for run in argv[2:] or ["impulse"]:
+            t0 = time.perf_counter()
+            _, metrics = rtac_lpv_simulation(config, table, run)
+            print(run, json.dumps(dict(metrics, time=time.perf_counter() - t0), default=float))
+    elif what == "lower":
+        problem, opts, _ = rtac_lpv_problem(config)
+        spec = config["designs"]["rtac_lpv"]["lower_bound_grid"]
+        pts = tensor_grid(problem.box, spec)
+        t0 = time.perf_counter()
+        lb = frozen_lti_bound(problem, pts, frequency_scale=opts.frequency_scale)
+        print(json.dumps(dict(bound=lb["bound"], argmax=lb["argmax"], bound_all=lb["bound_all"],
+                              failures=lb["failures"], time=time.perf_counter() - t0), default=float))
+        g = lb["gamma_lmi"].reshape(spec)
+        print(np.array2string(g, precision=3, max_line_width=200))
     else:
         raise SystemExit(f"unknown command {what!r}")
 

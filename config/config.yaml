@@ -178,8 +178,11 @@ designs:
       grid: [41, 41]
       random_points: 8000
       seed: 13
-      frozen_grid: [10, 10]
+      frozen_grid: [10, 9]     # includes p2 = 0 (the constant trajectories under the identity)
       frozen_random: 100
+    simulation_table: [46, 81]   # controller tabulated on this grid of the box for the nonlinear runs
+                                 # (multilinear interpolation; closed-loop LMI re-checked at random points)
+    lower_bound_grid: [10, 9]    # frozen LTI optimum (hinfsyn_lmi) on this grid: the physical limit
     rate_sweep:            # figure extra_rtac_lpv_rates: gamma against nu2 (generic bounds)
       nu2: [2.0, 5.0, 20.0, 100.0, 200.0]
       grid: [5, 5]

@@ -118,6 +118,62 @@ properties:
   designs:
     type: object
     properties:
+      rtac_lpv:
+        type: object
+        required: [rate_model, include_frozen, rate_bounds, bases, synthesis, check, simulation_table,
+                   lower_bound_grid, rate_sweep]
+        properties:
+          rate_model: {enum: [identity, bounds, none]}
+          include_frozen: {type: boolean}
+          rate_bounds:
+            type: object
+            required: [p1, p2]
+            additionalProperties: {type: number, minimum: 0}
+          bases:
+            type: object
+            required: [identity, bounds, none]
+            additionalProperties:
+              type: object
+              required: [R, S]
+              properties:
+                R: {type: object, additionalProperties: {type: integer, minimum: 0}}
+                S: {type: object, additionalProperties: {type: integer, minimum: 0}}
+              additionalProperties: false
+          synthesis:
+            type: object
+            required: [grid, max_refinements, max_added, frequency_scale, rs_bound, gamma_backoff, margin_cap]
+            properties:
+              grid: {type: array, items: {type: integer, minimum: 1}, minItems: 2, maxItems: 2}
+              max_refinements: {type: integer, minimum: 0}
+              max_added: {type: integer, minimum: 1}
+              frequency_scale: {$ref: "#/$defs/positive"}
+              rs_bound: {$ref: "#/$defs/positive"}
+              gamma_backoff: {type: number, minimum: 0}
+              margin_cap: {$ref: "#/$defs/positive"}
+            additionalProperties: false
+          check:
+            type: object
+            required: [grid, random_points, seed, frozen_grid, frozen_random]
+            properties:
+              grid: {type: array, items: {type: integer, minimum: 1}, minItems: 2, maxItems: 2}
+              random_points: {type: integer, minimum: 0}
+              seed: {type: integer, minimum: 0}
+              frozen_grid: {type: array, items: {type: integer, minimum: 1}, minItems: 2, maxItems: 2}
+              frozen_random: {type: integer, minimum: 0}
+            additionalProperties: false
+          simulation_table: {type: array, items: {type: integer, minimum: 2}, minItems: 2, maxItems: 2}
+          lower_bound_grid: {type: array, items: {type: integer, minimum: 1}, minItems: 2, maxItems: 2}
+          rate_sweep:
+            type: object
+            required: [nu2, grid, max_refinements, check_grid, check_random]
+            properties:
+              nu2: {type: array, items: {type: number, minimum: 0}}
+              grid: {type: array, items: {type: integer, minimum: 1}, minItems: 2, maxItems: 2}
+              max_refinements: {type: integer, minimum: 0}
+              check_grid: {type: array, items: {type: integer, minimum: 1}, minItems: 2, maxItems: 2}
+              check_random: {type: integer, minimum: 0}
+            additionalProperties: false
+        additionalProperties: false
       manip_lpv:
         type: object
         required: [weights, synthesis, lpv_step, nonlinear]

@@ -84,7 +84,7 @@ from ..analysis.verify import partition_plant, verify_controller
 from .lmi_tools import controller_from_transformed, explicit_projection_solution
 
 __all__ = ["PolynomialBasis", "RateModel", "LPVGridProblem", "LPVGridOptions", "LPVGridResult",
-           "LPVGridController", "CertificateReport", "lpv_grid_synthesis", "check_certificate",
+           "LPVGridController", "TabulatedController", "CertificateReport", "lpv_grid_synthesis", "check_certificate",
            "verify_frozen_controllers", "frozen_lti_bound", "tensor_grid", "check_points", "solve_sdp"]
 
 
@@ -858,6 +858,15 @@ class LPVGridController:
             AK, BK, CK, DK = (AK - BK @ D22 @ F @ CK, BK - BK @ D22 @ F @ DK, F @ CK, F @ DK)
         return AK, BK, CK, DK
 
+    def tabulate(self, sizes: Sequence[int]) -> "TabulatedController":
+        """The controller on a tensor grid of the box, for multilinear interpolation in simulations."""
+        box = self._ctx.problem.box
+        axes = [np.linspace(lo, hi, int(k)) for lo, hi, k in zip(box.lower, box.upper, sizes)]
+        pts = tensor_grid(box, sizes)
+        mats = [np.block([[a, b], [c, d]]) for a, b, c, d in (self.matrices(p) for p in pts)]
+        return TabulatedController(axes, np.array(mats).reshape(tuple(int(k) for k in sizes) + mats[0].shape),
+                                   self.order)
+
     def frozen(self, p, p_dot=None) -> control.StateSpace:
         """The LTI controller frozen at ``p`` (with the identity rate at ``p`` where there is one)."""
         return control.ss(*self.matrices(p, p_dot))
@@ -882,10 +891,64 @@ class LPVGridController:
             Th, lmax, _ = explicit_projection_solution(Psi, Gam, Lam, (10.0, 1.2, 100.0, 1e3))
         return Th, lmax
 
+    def closed_loop_lmi_max_eig_of(self, p, matrices) -> float:
+        """Largest eigenvalue of the closed-loop LMI at ``p`` (rate of the identity) for a *given* controller.
+
+        ``matrices = (A_K, B_K, C_K, D_K)`` in physical units (e.g. interpolated
+        by :class:`TabulatedController`); mapped to ``Theta^`` by the forward
+        change of variables with the certificate's ``R(p), S, M(p), N``.
+        Requires ``D22 = 0``.
+        """
+        Psi, Gam, Lam, pt, R, S, dR, dS = self.transformed_lmi(p, None)
+        d, sc = pt.d, self._ctx.sc
+        n = d["n"]
+        AK, BK, CK, DK = (np.asarray(M, float) for M in matrices)
+        w = sc.omega
+        AK, BK, CK = AK / w, BK / np.sqrt(w), CK / np.sqrt(w)
+        BK, CK, DK = BK / sc.sy[None, :], CK / sc.su[:, None], DK / sc.su[:, None] / sc.sy[None, :]
+        M, N, shift = self._MN(R, S, dR, dS)
+        A, B2, C2 = d["A"], d["B2"], d["C2"]
+        Ah = N @ AK @ M.T + N @ BK @ C2 @ R + S @ B2 @ CK @ M.T + S @ (A + B2 @ DK @ C2) @ R - shift
+        Th = np.block([[Ah, N @ BK + S @ B2 @ DK], [CK @ M.T + DK @ C2 @ R, DK]])
+        G = Gam @ Th @ Lam
+        return float(np.linalg.eigvalsh(_sym(Psi + G + G.T)).max())
+
     def _lmi_at(self, Th, p, v):
         Psi, Gam, Lam, *_ = self.transformed_lmi(p, v)
         G = Gam @ Th @ Lam
         return float(np.linalg.eigvalsh(_sym(Psi + G + G.T)).max())
+
+
+class TabulatedController:
+    """Multilinear interpolation of ``[[A_K, B_K], [C_K, D_K]](p)`` on a tensor grid (fast ``matrices(p)``).
+
+    The controller state coordinates do not depend on ``p`` (``N`` or ``M``
+    constant), so interpolating the matrices is meaningful; ``p`` outside the box
+    is clamped to it.  The interpolated controller is not the certified one:
+    check it with :meth:`LPVGridController.closed_loop_lmi_max_eig_of`.
+    """
+
+    def __init__(self, axes, values, order):
+        self.axes = [np.asarray(a, float) for a in axes]
+        self.values = values
+        self.order = int(order)
+
+    def matrices(self, p):
+        """``(A_K, B_K, C_K, D_K)`` interpolated at ``p``."""
+        idx, wts = [], []
+        for a, v in zip(self.axes, np.asarray(p, float)):
+            v = min(max(v, a[0]), a[-1])
+            i = int(min(max(np.searchsorted(a, v) - 1, 0), len(a) - 2))
+            w = (v - a[i]) / (a[i + 1] - a[i])
+            idx.append(i)
+            wts.append(w)
+        M = 0.0
+        for corner in itertools.product((0, 1), repeat=len(idx)):
+            w = np.prod([wt if c else 1 - wt for wt, c in zip(wts, corner)])
+            if w:
+                M = M + w * self.values[tuple(i + c for i, c in zip(idx, corner))]
+        k = self.order
+        return M[:k, :k], M[:k, k:], M[k:, :k], M[k:, k:]
 
 
 # --------------------------------------------------------------------------- synthesis
