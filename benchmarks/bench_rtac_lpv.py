@@ -174,14 +174,15 @@ def rtac_lpv_rate_sweep(config: dict, nu2_values=None) -> list:
     return out
 
 
-def rtac_lpv_simulation(config: dict, controller, run: str) -> dict:
+def rtac_lpv_simulation(config: dict, controller, run: str, tol: float = 1e-8) -> dict:
     """Nonlinear RTAC run ``designs/rtac_gs/simulations/<run>`` (Figures 6.11-6.15) with the LPV controller.
 
     ``controller`` has ``matrices(p) -> (A_K, B_K, C_K, D_K)`` (an
     :class:`~lmicontrol.synthesis.lpv_grid.LPVGridController` or its
     :meth:`tabulate` table); it is scheduled by the measured
     ``p(x) = [cos theta, theta_dot sin theta]`` as in ``workflow/scripts/rtac_gs_simulation.py``.
-    Returns ``(result, metrics)``.
+    ``tol`` is the absolute Newton tolerance of the trapezoidal rule (the controller states of this
+    high-gain controller are large: 1e-8 is not reached at t = 0.006 s).  Returns ``(result, metrics)``.
     """
     from lmicontrol.analysis.responses import settling_time
     from lmicontrol.simulation import ScheduledController, simulate_closed_loop
@@ -208,7 +209,7 @@ def rtac_lpv_simulation(config: dict, controller, run: str) -> dict:
         lambda t, x, v: model.vector_field(x, v), scheduled, x0=x0, t_final=spec["t_final"],
         output=lambda t, x: x[:2], controller_input=lambda t, y: y,
         plant_input=lambda t, u: np.array([disturbance(t), u[0]]),
-        method=integ["method"], dt=integ["dt"], iteration=integ.get("iteration", "fixed-point"),
+        method=integ["method"], dt=integ["dt"], iteration=integ.get("iteration", "fixed-point"), tol=tol,
         record=lambda t, x, y: model.scheduling_parameters(x),
         admissible=lambda t, x, y: bool(np.all(model.scheduling_parameters(x) >= lo - 1e-12)
                                         and np.all(model.scheduling_parameters(x) <= hi + 1e-12)))
