@@ -43,10 +43,12 @@ Algorithm of :func:`lpv_grid_synthesis`
    the box centre, unit-norm control/measurement channels, optional time scaling
    ``s -> s / omega_s``, with the rates scaled by ``1 / omega_s``): the state
    coordinates must not depend on ``p``.
-2. ``min gamma`` over the design grid (one SDP; ``R(p_i), S(p_i) <= rs_bound I``).
-3. At ``gamma_1 = gamma_min (1 + gamma_backoff)`` the margin ``t`` of all LMIs is
-   maximized (a well-conditioned interior point, robust between grid points);
-   the point is accepted only if the LMIs, recomputed in numpy, hold at every
+2. The common margin ``t`` of all LMIs on the design grid is maximized at fixed
+   ``gamma`` (one SDP, ``R(p_i), S(p_i) <= rs_bound I``); ``t(gamma)`` is negative
+   below the infimum and positive above it, and its root is found by secant
+   steps (a direct ``min gamma`` SDP ends in Clarabel's NumericalError on the RTAC).
+3. The certificate is the max-margin point at ``gamma_1 = gamma_root (1 +
+   gamma_backoff)``, accepted only if the LMIs, recomputed in numpy, hold at every
    design point (solver statuses are not trusted).
 4. **Certificate check** (:func:`check_certificate`) on a grid much denser than
    the design grid and at seeded random points; the worst failing points are
@@ -333,7 +335,7 @@ class LPVGridOptions:
     rs_bound : float
         ``R(p_i) <= rs_bound I`` and ``S(p_i) <= rs_bound I`` at the design points (scaled coordinates).
     gamma_backoff : float
-        The certificate and the controller are built at ``gamma_min (1 + gamma_backoff)``.
+        The certificate and the controller are built at ``gamma_root (1 + gamma_backoff)``.
     margin_cap : float
         Upper bound of the maximized margin ``t`` (relative to 1) in step 3.
     solver : str
@@ -962,7 +964,8 @@ class LPVGridResult:
         Level of the certificate ``(R(p), S(p))`` (``gamma_min (1 + gamma_backoff)``),
         certified in numpy at every design and check point.
     gamma_min : float
-        ``min gamma`` of the last design grid (solver value, used only to set ``gamma``).
+        Secant estimate of the root of the margin ``t(gamma)`` on the last design grid
+        (not certified; ``gamma`` is).
     controller : LPVGridController
     design_points : ndarray
         Final design grid (rows of ``p``).
