@@ -1,0 +1,1474 @@
+"""Mixed real/complex structured singular value: D-G upper bound, certified lower bound, sweeps.
+
+``lmicontrol.analysis.mu`` treats real parametric blocks as complex (what the
+thesis's mu-Toolbox did in 5.4.2).  This module computes bounds of the *mixed*
+mu, in which a block ``Block("repeated", r, r, real=True)`` is a real scalar
+``delta I_r``.  Python has no mixed-mu package (MATLAB's ``mussv`` does it), so
+the algorithms are hand-written on numpy/scipy/cvxpy.  The conventions
+(``w = Delta z``, ``z = M w``, blocks ``n_w x n_z``, ``M`` of size
+``sum n_z x sum n_w``) are those of :mod:`lmicontrol.analysis.mu`:
+
+    mu(M) = 1 / min{ sigma_max(Delta) : Delta in the structure, det(I - M Delta) = 0 }.
+
+Upper bound (Fan, Tits & Doyle 1991)
+------------------------------------
+``mu(M) <= beta`` if there are scalings ``D > 0`` in the commutant of the
+structure (``d_i I`` for a full block, a Hermitian ``D_i`` for a repeated
+scalar, real or complex) and ``G`` Hermitian, nonzero only on the real blocks
+(a Hermitian ``G_i`` per real block ``delta_i I_r``), with::
+
+    M^H D_L M + j (G M - M^H G^H) - beta^2 D_R  <=  0                    (FTD91, Thm. 3.3)
+
+``D_L`` (``n_z x n_z``) and ``D_R`` (``n_w x n_w``) are the same block scalings
+acting on the two sides of ``M``, ``G`` is ``n_w x n_z`` (block diagonal on the
+square real blocks); for a square structure ``D_L = D_R = D``.  For fixed
+``beta`` the inequality is an LMI in ``(D, G)``: ``beta`` is bisected with
+cvxpy/Clarabel on the real form ``[[Re, -Im], [Im, Re]]`` of the Hermitian LMI.
+Every solver point is *certified* in numpy: for the returned ``(D, G)`` the
+smallest valid ``beta`` is the largest generalized eigenvalue of the pencil
+``(M^H D_L M + j(G M - M^H G^H), D_R)``, so the reported bound is evaluated,
+not trusted; it is accepted only after the eigenvalues of the matrix above
+are checked to be ``<= tol`` relative to its scale and ``D_R > 0``.  The
+bracket top is the complex D-scaling bound of :func:`mu.mu_upper_bound` (a
+valid certificate with ``G = 0``) or the previous frequency's certificate.
+
+Lower bound (Young & Doyle 1990)
+--------------------------------
+``mu(M) = max { rho_R(M Q) : Q in the structure, sigma_max(Q) <= 1 }``, with
+``rho_R`` the largest magnitude of a *real* eigenvalue.  Every admissible
+``Q`` with a real eigenvalue ``lambda`` of ``M Q`` gives the destabilizing
+``Delta = Q / lambda`` (real blocks stay real), so every such ``Q`` is a
+lower bound, certified by ``det(I - M Delta) = 0``.  The maximization is a
+local one (the power iterations of Young & Doyle are known to stall on real
+blocks): SLSQP over the block parameters (real scalars in ``[-1, 1]``,
+complex scalars in the unit disc, full blocks as rank-one ``u v^H`` with
+``|u|, |v| <= 1``; rank one is enough, Packard & Doyle 1993), maximizing
+``Re lambda`` subject to ``Im lambda = 0`` with the analytic eigenvalue
+derivative ``d lambda = y^H M dQ x / (y^H x)``.  Starts: the complex power
+iteration of :func:`mu.mu_lower_bound` projected on the real blocks, the
+near-null vector of the upper-bound certificate, the neighbouring frequency's
+perturbation and seeded random points.  The final ``Im lambda`` is driven to
+rounding level by minimum-norm Newton steps, ``Delta = Q / Re lambda`` is
+checked (``sigma_min(I - M Delta)`` at rounding level, real blocks real) and
+``lower = 1 / sigma_max(Delta)``.
+
+Public API
+----------
+``MixedMuOptions``, ``mixed_mu_bounds`` -> ``MixedMuBounds`` (constant
+matrix), ``mixed_mu_upper_bound``, ``mixed_mu_lower_bound``,
+``mixed_mu_frequency_response`` -> ``MixedMuFrequencyResponse``,
+``dg_certificate_margin``/``check_dg_certificate`` (the LMI in numpy),
+``check_perturbation``, ``dg_scaled_matrix`` (the D-G scaled matrix of a
+D-G-K step), ``write_certificate``/``read_certificate``/``check_certificate_file``
+(plain ``.npz`` that can be checked without this package).
+"""
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+
+import numpy as np
+import scipy.linalg as sla
+import scipy.optimize as sopt
+import control
+import cvxpy as cp
+
+from ..errors import ConfigError, SolverError, VerificationError
+from .mu import Block, BlockStructure, frequency_response_matrices, mu_lower_bound, mu_upper_bound
+
+__all__ = [
+    "MixedMuOptions", "MixedMuBounds", "mixed_mu_bounds", "mixed_mu_upper_bound", "mixed_mu_lower_bound",
+    "MixedMuFrequencyResponse", "mixed_mu_frequency_response", "DGCertificate",
+    "dg_certificate_margin", "check_dg_certificate", "check_perturbation", "dg_scaled_matrix",
+    "structure_to_array", "structure_from_array", "mixed_robust_stability_performance",
+    "write_certificate", "read_certificate", "check_certificate_file",
+]
+
+
+# ===================================================================================== options
+@dataclass(frozen=True)
+class MixedMuOptions:
+    """Options of the mixed-mu bounds.
+
+    Attributes
+    ----------
+    rtol : float
+        The LMI iteration stops when ``upper - lower <= rtol * upper``, when a
+        Dinkelbach step gains less than ``rtol / 10`` (relative), or when the
+        bisection bracket ``[beta_infeasible, upper]`` is narrower than ``rtol * upper``.
+    method : {"dinkelbach", "bisection"}
+        GEVP method of the upper bound (see ``_improve_upper``; Dinkelbach needs
+        3-5 LMI solves where bisection needs 10-15).
+    cap : float
+        Bound on the condition of the scalings in the LMI: ``I <= D_i <= cap I``
+        and ``|G| <= cap`` entrywise.
+    cert_tol : float
+        Certificate tolerance: the largest eigenvalue of the LMI matrix must be
+        ``<= cert_tol`` times its scale ``|M|^2 |D_L| + beta^2 |D_R| + 2 |G| |M|``.
+    max_solves : int
+        Cap on the SDP solves per matrix.
+    n_random : int
+        Seeded random starts of the lower bound (besides the structured starts).
+    seed : int
+        Seed of those starts.
+    lower_iter : int
+        Iteration cap of each local (SLSQP) lower-bound optimization.
+    solver : str
+        cvxpy solver of the LMI (``"CLARABEL"`` or ``"SCS"``).
+    """
+
+    rtol: float = 1e-4
+    method: str = "dinkelbach"
+    cap: float = 1e6
+    cert_tol: float = 1e-9
+    max_solves: int = 40
+    n_random: int = 4
+    seed: int = 0
+    lower_iter: int = 200
+    solver: str = "CLARABEL"
+
+    def __post_init__(self):
+        if not (0 < self.rtol < 1):
+            raise ConfigError(f"MixedMuOptions: rtol must be in (0, 1), got {self.rtol}")
+        if not (self.cap > 1):
+            raise ConfigError(f"MixedMuOptions: cap must be > 1, got {self.cap}")
+        if not (0 < self.cert_tol < 1e-3):
+            raise ConfigError(f"MixedMuOptions: cert_tol must be in (0, 1e-3), got {self.cert_tol}")
+        if self.max_solves < 1 or self.n_random < 0 or self.lower_iter < 1:
+            raise ConfigError("MixedMuOptions: max_solves and lower_iter must be >= 1, n_random >= 0")
+        if self.method not in ("dinkelbach", "bisection"):
+            raise ConfigError(f"MixedMuOptions: method must be 'dinkelbach' or 'bisection', got {self.method!r}")
+        if self.solver not in ("CLARABEL", "SCS"):
+            raise ConfigError(f"MixedMuOptions: solver must be 'CLARABEL' or 'SCS', got {self.solver!r}")
+
+
+_DEFAULT = MixedMuOptions()
+
+
+# ===================================================================================== structure helpers
+def _check_structure(blocks):
+    if not isinstance(blocks, BlockStructure):
+        raise ConfigError(f"blocks must be a BlockStructure, got {type(blocks).__name__}")
+    return blocks
+
+
+def structure_to_array(blocks: BlockStructure) -> np.ndarray:
+    """The structure as a MATLAB ``mussv`` block array (``k x 2`` int).
+
+    ``[m n]`` (``n > 0``): complex full ``m x n`` block (``Delta_i`` has ``m = n_w``
+    rows); ``[r 0]``: complex repeated scalar ``delta I_r``; ``[-r 0]``: real
+    repeated scalar.  Inverse of :meth:`BlockStructure.from_mussv` (a 1x1 full
+    block is written ``[1 1]``).
+    """
+    rows = []
+    for b in _check_structure(blocks):
+        if b.kind == "full":
+            rows.append([b.n_w, b.n_z])
+        else:
+            rows.append([-b.n_w if b.real else b.n_w, 0])
+    return np.array(rows, dtype=np.int64)
+
+
+def structure_from_array(blk) -> BlockStructure:
+    """:meth:`BlockStructure.from_mussv` (``[-r 0]`` is a real repeated scalar)."""
+    return BlockStructure.from_mussv(np.asarray(blk))
+
+
+def _hermitian_basis(r):
+    """Real basis of the ``r x r`` Hermitian matrices (``r^2`` elements)."""
+    out = []
+    for i in range(r):
+        E = np.zeros((r, r), complex); E[i, i] = 1.0; out.append(E)
+    for i in range(r):
+        for j in range(i + 1, r):
+            E = np.zeros((r, r), complex); E[i, j] = E[j, i] = 1.0; out.append(E)
+            F = np.zeros((r, r), complex); F[i, j] = 1j; F[j, i] = -1j; out.append(F)
+    return out
+
+
+def _realify(H):
+    """Real symmetric form ``[[Re, -Im], [Im, Re]]`` of a Hermitian matrix (same eigenvalues, doubled)."""
+    return np.block([[H.real, -H.imag], [H.imag, H.real]])
+
+
+def _herm(A):
+    return 0.5 * (A + A.conj().T)
+
+
+class _Scalings:
+    """Real parametrization of the D and G scalings of a structure.
+
+    ``D``: per block one coefficient (full block, ``d_i I``) or ``r^2``
+    (Hermitian ``D_i`` of a repeated scalar); ``G``: ``r^2`` per real block.
+    ``coefficients -> (D_L, D_R, G)`` is linear.
+    """
+
+    def __init__(self, bs: BlockStructure):
+        self.bs = bs
+        self.d_terms, self.g_terms = [], []          # (block index, Hermitian r x r or None)
+        for i, b in enumerate(bs.blocks):
+            if b.kind == "full":
+                self.d_terms.append((i, None))
+            else:
+                for H in _hermitian_basis(b.n_w):
+                    self.d_terms.append((i, H))
+                if b.real:
+                    for H in _hermitian_basis(b.n_w):
+                        self.g_terms.append((i, H))
+        self.real_blocks = [i for i, b in enumerate(bs.blocks) if b.real]
+
+    def matrices(self, y, g):
+        bs = self.bs
+        DL = np.zeros((bs.n_z, bs.n_z), complex)
+        DR = np.zeros((bs.n_w, bs.n_w), complex)
+        G = np.zeros((bs.n_w, bs.n_z), complex)
+        for (i, H), c in zip(self.d_terms, y):
+            b, zs, ws = bs.blocks[i], bs.z_slice(i), bs.w_slice(i)
+            if H is None:
+                DL[zs, zs] += c * np.eye(b.n_z); DR[ws, ws] += c * np.eye(b.n_w)
+            else:
+                DL[zs, zs] += c * H; DR[ws, ws] += c * H
+        for (i, H), c in zip(self.g_terms, g):
+            G[bs.w_slice(i), bs.z_slice(i)] += c * H
+        return DL, DR, G
+
+    def lmi_terms(self, M):
+        """Hermitian ``n_w x n_w`` terms: ``M^H B_L M`` and ``B_R`` per D coefficient, ``j(B_G M - M^H B_G^H)``
+        per G coefficient."""
+        bs = self.bs
+        FL, FR, FG = [], [], []
+        for i, H in self.d_terms:
+            b, zs, ws = bs.blocks[i], bs.z_slice(i), bs.w_slice(i)
+            Mi = M[zs, :]
+            BR = np.zeros((bs.n_w, bs.n_w), complex)
+            if H is None:
+                FL.append(Mi.conj().T @ Mi); BR[ws, ws] = np.eye(b.n_w)
+            else:
+                FL.append(Mi.conj().T @ H @ Mi); BR[ws, ws] = H
+            FR.append(BR)
+        for i, H in self.g_terms:
+            zs, ws = bs.z_slice(i), bs.w_slice(i)
+            GM = np.zeros((bs.n_w, bs.n_w), complex)
+            GM[ws, :] = H @ M[zs, :]
+            FG.append(1j * (GM - GM.conj().T))
+        return FL, FR, FG
+
+    def coefficients(self, DR, G):
+        """Inverse of :meth:`matrices` (D from ``D_R``, G), by projection on the basis."""
+        bs = self.bs
+        y = []
+        for i, H in self.d_terms:
+            b, ws = bs.blocks[i], bs.w_slice(i)
+            blk = DR[ws, ws]
+            if H is None:
+                y.append(float(np.real(np.trace(blk))) / b.n_w)
+            else:
+                y.append(float(np.real(np.vdot(H, blk))) / float(np.real(np.vdot(H, H))))
+        g = []
+        for i, H in self.g_terms:
+            blk = G[bs.w_slice(i), bs.z_slice(i)]
+            g.append(float(np.real(np.vdot(H, blk))) / float(np.real(np.vdot(H, H))))
+        return np.array(y), np.array(g)
+
+
+# ===================================================================================== certificates
+@dataclass
+class DGCertificate:
+    """A D-G certificate ``M^H D_L M + j(G M - M^H G^H) - beta^2 D_R <= 0`` (FTD91).
+
+    Attributes
+    ----------
+    beta : float
+        The certified bound ``mu(M) <= beta``.
+    D_left, D_right : ndarray
+        ``n_z x n_z`` and ``n_w x n_w`` Hermitian positive definite, in the
+        commutant of the structure (normalized to ``|D_R| = 1``).
+    G : ndarray
+        ``n_w x n_z``, Hermitian blocks on the real blocks, zero elsewhere.
+    margin : float
+        Largest eigenvalue of the LMI matrix divided by its scale (``<= cert_tol``).
+    """
+
+    beta: float
+    D_left: np.ndarray
+    D_right: np.ndarray
+    G: np.ndarray
+    margin: float
+
+
+def _lmi_matrix(M, DL, DR, G, beta):
+    GM = G @ M
+    return _herm(M.conj().T @ DL @ M + 1j * (GM - GM.conj().T) - beta ** 2 * DR)
+
+
+def _lmi_scale(M, DL, DR, G, beta):
+    nM = np.linalg.norm(M, 2)
+    return nM ** 2 * np.linalg.norm(DL, 2) + beta ** 2 * np.linalg.norm(DR, 2) + 2 * np.linalg.norm(G, 2) * nM
+
+
+def dg_certificate_margin(M, D_left, D_right, G, beta) -> float:
+    """Largest eigenvalue of ``M^H D_L M + j(G M - M^H G^H) - beta^2 D_R`` divided by its scale.
+
+    Pure numpy (FTD91 Thm. 3.3).  The scale is ``|M|^2 |D_L| + beta^2 |D_R| + 2 |G| |M|``
+    (spectral norms), so the value is a relative eigenvalue: ``<= ~1e-12`` means
+    the inequality holds to rounding; ``+inf`` if ``D_R`` or ``D_L`` is not
+    positive definite.
+    """
+    M = np.asarray(M, complex)
+    DL, DR, G = (np.asarray(x, complex) for x in (D_left, D_right, G))
+    for X in (DL, DR):
+        if np.linalg.eigvalsh(_herm(X)).min() <= 0:
+            return np.inf
+    H = _lmi_matrix(M, DL, DR, G, float(beta))
+    return float(np.linalg.eigvalsh(H).max() / max(_lmi_scale(M, DL, DR, G, float(beta)), 1e-300))
+
+
+def _structure_errors(blocks, DL, DR, G, tol=1e-9):
+    """Messages for scalings that are not in the D-G set of the structure (empty if they are)."""
+    bs = blocks
+    errs = []
+    sc = max(np.abs(DR).max(), 1e-300)
+    mask_l = np.zeros(DL.shape, bool); mask_r = np.zeros(DR.shape, bool); mask_g = np.zeros(G.shape, bool)
+    for i, b in enumerate(bs.blocks):
+        zs, ws = bs.z_slice(i), bs.w_slice(i)
+        mask_l[zs, zs] = True; mask_r[ws, ws] = True
+        if b.kind == "full":
+            d = DR[ws, ws][0, 0]
+            if (np.abs(DR[ws, ws] - d * np.eye(b.n_w)).max() > tol * sc
+                    or np.abs(DL[zs, zs] - d * np.eye(b.n_z)).max() > tol * sc):
+                errs.append(f"block {i} (full): D is not d I with the same d on both sides")
+        else:
+            if np.abs(DR[ws, ws] - DL[zs, zs]).max() > tol * sc:
+                errs.append(f"block {i} (repeated): D_L and D_R blocks differ")
+        if b.real:
+            mask_g[ws, zs] = True
+            Gi = G[ws, zs]
+            if np.abs(Gi - Gi.conj().T).max() > tol * max(np.abs(G).max(), 1e-300):
+                errs.append(f"block {i} (real): G_i is not Hermitian")
+    if np.abs(DL[~mask_l]).max(initial=0.0) > tol * sc or np.abs(DR[~mask_r]).max(initial=0.0) > tol * sc:
+        errs.append("D is not block diagonal")
+    if np.abs(G[~mask_g]).max(initial=0.0) > tol * max(np.abs(G).max(), sc):
+        errs.append("G is nonzero outside the real blocks")
+    return errs
+
+
+def check_dg_certificate(M, blocks: BlockStructure, D_left, D_right, G, beta, *,
+                         tol: float = _DEFAULT.cert_tol) -> float:
+    """Check a D-G certificate of ``mu(M) <= beta`` in numpy; return its relative margin.
+
+    Checks: ``D_L, D_R`` positive definite and in the commutant of the
+    structure, ``G`` Hermitian on the real blocks and zero elsewhere, and
+    :func:`dg_certificate_margin` ``<= tol``.
+
+    Raises
+    ------
+    VerificationError
+        Naming the failed condition.
+    """
+    bs = _check_structure(blocks)
+    M = bs.check_matrix(M)
+    DL, DR, G = (np.asarray(x, complex) for x in (D_left, D_right, G))
+    if DL.shape != (bs.n_z, bs.n_z) or DR.shape != (bs.n_w, bs.n_w) or G.shape != (bs.n_w, bs.n_z):
+        raise VerificationError(f"check_dg_certificate: scalings of shapes {DL.shape}, {DR.shape}, {G.shape} "
+                                f"do not fit {bs!r}")
+    errs = _structure_errors(bs, DL, DR, G)
+    if errs:
+        raise VerificationError("check_dg_certificate: " + "; ".join(errs))
+    m = dg_certificate_margin(M, DL, DR, G, beta)
+    if not m <= tol:
+        raise VerificationError(f"check_dg_certificate: the D-G LMI is violated at beta = {beta:.6g} "
+                                f"(relative largest eigenvalue {m:.3g} > {tol:.1g}, or D not positive definite)")
+    return m
+
+
+def _pencil_beta(M, DL, DR, G):
+    """Smallest beta for which (D, G) is a certificate: sqrt of the top eigenvalue of
+    ``D_R^-1/2 (M^H D_L M + j(G M - M^H G^H)) D_R^-1/2``; None if D_R is not positive definite."""
+    GM = G @ M
+    A = _herm(M.conj().T @ DL @ M + 1j * (GM - GM.conj().T))
+    try:
+        lam = sla.eigh(A, _herm(DR), eigvals_only=True)
+    except (np.linalg.LinAlgError, ValueError):
+        return None
+    return float(np.sqrt(max(lam.max(), 0.0)))
+
+
+def _certify(M, bs, DL, DR, G, opts):
+    """Certified bound of the scalings (D, G): the pencil beta, raised until the numpy check passes.
+
+    Returns a :class:`DGCertificate` or None (scalings unusable).  Never returns
+    an unchecked bound.
+    """
+    if not (np.all(np.isfinite(DL)) and np.all(np.isfinite(DR)) and np.all(np.isfinite(G))):
+        return None
+    DL, DR, G = _herm(DL), _herm(DR), G.copy()
+    for i in range(len(bs)):                       # exact Hermitian G_i on the real blocks
+        if bs.blocks[i].real:
+            ws, zs = bs.w_slice(i), bs.z_slice(i)
+            G[ws, zs] = _herm(G[ws, zs])
+    c = np.linalg.norm(DR, 2)
+    if not c > 0:
+        return None
+    DL, DR, G = DL / c, DR / c, G / c
+    if np.linalg.eigvalsh(DR).min() <= 0 or np.linalg.eigvalsh(DL).min() <= 0:
+        return None
+    beta = _pencil_beta(M, DL, DR, G)
+    if beta is None:
+        return None
+    scale = np.linalg.norm(M, 2) + 1e-300
+    beta = beta * (1 + 1e-10)
+    for _ in range(30):
+        m = dg_certificate_margin(M, DL, DR, G, beta)
+        if m <= opts.cert_tol:
+            return DGCertificate(beta=float(beta), D_left=DL, D_right=DR, G=G, margin=float(m))
+        beta = beta * (1 + 1e-8) + 1e-12 * scale      # raise beta slightly and re-check
+    return None
+
+
+def check_perturbation(M, blocks: BlockStructure, Delta, *, tol: float = 1e-9) -> float:
+    """Check a destabilizing perturbation in numpy; return ``sigma_max(Delta)``.
+
+    ``Delta`` (``n_w x n_z``) must be in the structure with *real* scalars on
+    the real blocks and ``sigma_min(I - M Delta) <= tol (1 + |M| |Delta|)``
+    (``det(I - M Delta) = 0`` to rounding).  Then ``mu(M) >= 1 / sigma_max(Delta)``.
+
+    Raises
+    ------
+    VerificationError
+    """
+    bs = _check_structure(blocks)
+    M = bs.check_matrix(M)
+    Delta = np.asarray(Delta, complex)
+    if not bs.is_in_structure(Delta, tol=1e-12):
+        raise VerificationError("check_perturbation: Delta is not block diagonal in the structure")
+    for i, b in enumerate(bs.blocks):
+        if b.real:
+            blk = Delta[bs.w_slice(i), bs.z_slice(i)]
+            if np.abs(blk.imag).max() > 0:
+                raise VerificationError(f"check_perturbation: block {i} is real but Delta_i is complex")
+    nD = float(np.linalg.norm(Delta, 2))
+    smin = float(np.linalg.svd(np.eye(bs.n_z) - M @ Delta, compute_uv=False).min())
+    if not smin <= tol * (1 + np.linalg.norm(M, 2) * nD):
+        raise VerificationError(f"check_perturbation: I - M Delta is not singular "
+                                f"(sigma_min = {smin:.3g})")
+    return nD
+
+
+def dg_scaled_matrix(M, D_left, D_right, G, beta) -> np.ndarray:
+    """The D-G scaled matrix whose ``sigma_max <= 1`` iff ``(D, G)`` certifies ``mu(M) <= beta``.
+
+    With ``A_L = D_L^(1/2)``, ``A_R = D_R^(1/2)``, ``Mt = A_L M A_R^-1 / beta`` and
+    ``Gt = A_R^-1 G A_L^-1 / beta`` the LMI of FTD91 is equivalent to
+    ``(Mt - j Gt^H)^H (Mt - j Gt^H) <= I + Gt Gt^H``, i.e.
+    ``sigma_max((Mt - j Gt^H)(I + Gt Gt^H)^(-1/2)) <= 1`` (Young 1996, the
+    scaled form used by a D-G-K iteration, where ``D`` and ``G`` are then
+    fitted by rational functions).  Also an independent (singular-value)
+    check of a certificate.
+    """
+    M = np.asarray(M, complex)
+    AL = sla.sqrtm(_herm(np.asarray(D_left, complex)))
+    AR = sla.sqrtm(_herm(np.asarray(D_right, complex)))
+    Mt = AL @ M @ np.linalg.inv(AR) / beta
+    Gt = np.linalg.solve(AR, np.asarray(G, complex)) @ np.linalg.inv(AL) / beta
+    S = _herm(np.eye(Gt.shape[0]) + Gt @ Gt.conj().T)
+    lam, V = np.linalg.eigh(S)
+    S_mhalf = (V / np.sqrt(lam)) @ V.conj().T
+    return (Mt - 1j * Gt.conj().T) @ S_mhalf
+
+
+# ===================================================================================== SDP
+def _solve_sdp(prob: cp.Problem, solver: str) -> bool:
+    """Solve one cvxpy problem (the module's only solver call); False if the solver failed.
+
+    Clarabel with the faer linear solver on one thread (the project's setting
+    for small dense SDPs), QDLDL if this Clarabel build lacks faer; SCS as asked.
+    The status is not trusted: callers certify the point in numpy.
+    """
+    opts = {"CLARABEL": dict(tol_gap_abs=1e-9, tol_gap_rel=1e-9, tol_feas=1e-9, max_iter=100,
+                             direct_solve_method="faer", max_threads=1),
+            "SCS": dict(eps=1e-8, max_iters=20000)}[solver]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        try:
+            try:
+                prob.solve(solver=solver, **opts)
+            except Exception as exc:  # clarabel raises a bare Exception for unknown settings
+                if "direct_solve_method" not in str(exc):
+                    raise
+                opts.pop("direct_solve_method"); opts.pop("max_threads")
+                prob.solve(solver=solver, **opts)
+        except cp.error.SolverError:
+            return False
+    return prob.status in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE, cp.INFEASIBLE, cp.INFEASIBLE_INACCURATE,
+                           cp.UNBOUNDED, cp.UNBOUNDED_INACCURATE, "user_limit", cp.USER_LIMIT)
+
+
+class _DGLmi:
+    """``min t  s.t.  sum_k y_k F_k(M, beta) + sum_l g_l E_l(M) <= t I,  tr D_R = n_w, D_i >= I / cap, |g| <= cap``.
+
+    ``F_k = M^H B_L,k M - beta^2 B_R,k`` and ``E_l = j(B_G,l M - M^H B_G,l^H)``
+    (FTD91) in the real form; the matrices are cvxpy Parameters (DPP), so the
+    problem of a structure is compiled once and re-solved for every ``beta``
+    and every frequency.  ``t <= 0`` at the optimum means ``beta`` is feasible
+    (within the cap); the trace normalization keeps the solution of order one.
+    """
+
+    def __init__(self, bs, cap):
+        self.bs = bs
+        self.sc = _Scalings(bs)
+        nd, ng = len(self.sc.d_terms), len(self.sc.g_terms)
+        n2 = 2 * bs.n_w
+        self.n2 = n2
+        self.y = cp.Variable(nd)
+        self.g = cp.Variable(ng) if ng else None
+        self.t = cp.Variable()
+        self.PD = cp.Parameter((nd, n2 * n2))
+        self.PG = cp.Parameter((ng, n2 * n2)) if ng else None
+        flat = self.y @ self.PD
+        if ng:
+            flat = flat + self.g @ self.PG
+        L = cp.reshape(flat, (n2, n2), order="C")
+        self.PB = cp.Parameter((n2, n2), symmetric=True, value=np.eye(n2))
+        cons = [0.5 * (L + L.T) << self.t * self.PB]
+        # normalization tr(D_R) = n_w and D_i >= I / cap per block (constant data, no parameter)
+        k, trace = 0, 0
+        for i, b in enumerate(bs.blocks):
+            if b.kind == "full":
+                cons += [self.y[k] >= 1.0 / cap]
+                trace = trace + b.n_w * self.y[k]
+                k += 1
+            else:
+                r = b.n_w
+                basis = _hermitian_basis(r)
+                Bm = np.array([_realify(H) for H in basis]).reshape(len(basis), -1)
+                Di = cp.reshape(self.y[k:k + len(basis)] @ Bm, (2 * r, 2 * r), order="C")
+                Di = 0.5 * (Di + Di.T)
+                cons += [Di >> np.eye(2 * r) / cap]
+                trace = trace + cp.sum(self.y[k:k + r])          # diagonal basis elements first
+                k += len(basis)
+        cons += [trace == bs.n_w]
+        if ng:
+            cons += [cp.abs(self.g) <= cap]
+        self.prob = cp.Problem(cp.Minimize(self.t), cons)
+        self._M = None
+
+    def set_matrix(self, M):
+        FL, FR, FG = self.sc.lmi_terms(M)
+        self._FL = np.array([_realify(F).ravel() for F in FL])
+        self._FR = np.array([_realify(F).ravel() for F in FR])
+        if FG:
+            self.PG.value = np.array([_realify(F).ravel() for F in FG])
+        self._M = M
+
+    def solve(self, beta, solver, rhs=None):
+        """Candidate scalings ``(D_L, D_R, G)`` at ``beta`` and the optimal ``t`` (None on failure).
+
+        ``rhs`` (``n_w x n_w`` Hermitian positive definite, default ``I``) replaces
+        ``I`` in ``... <= t rhs`` (the normalized Dinkelbach step uses the previous ``D_R``).
+        """
+        self.PD.value = self._FL - beta ** 2 * self._FR
+        self.PB.value = np.eye(self.n2) if rhs is None else _realify(_herm(rhs))
+        ok = _solve_sdp(self.prob, solver)
+        if not ok or self.y.value is None or self.t.value is None:
+            return None, None
+        g = self.g.value if self.g is not None else np.zeros(0)
+        return self.sc.matrices(np.asarray(self.y.value), np.asarray(g)), float(self.t.value)
+
+
+# ===================================================================================== lower bound
+class _QParams:
+    """Real parameters ``p`` of an admissible ``Q`` (``sigma_max(Q) <= 1``) and the derivatives of an
+    eigenvalue of ``M Q``.
+
+    Real scalar block: ``q`` in ``[-1, 1]`` (``Q_i = q I``).  Complex scalar (a
+    repeated complex block or a 1x1 full block): ``(a, b)`` with ``a^2 + b^2 <= 1``
+    (``Q_i = (a + j b) I``).  Full block: ``u`` (``n_w``) and ``v`` (``n_z``)
+    complex with ``|u|, |v| <= 1``, ``Q_i = u v^H``.  Each parameter enters
+    ``Q`` linearly (multilinearly for ``u v^H``).
+    """
+
+    def __init__(self, bs):
+        self.bs = bs
+        self.layout = []                     # (kind, block index, offset, sizes)
+        n = 0
+        for i, b in enumerate(bs.blocks):
+            if b.real:
+                self.layout.append(("real", i, n, 1)); n += 1
+            elif b.kind == "repeated" or (b.n_w == 1 and b.n_z == 1):
+                self.layout.append(("complex", i, n, 2)); n += 2
+            else:
+                self.layout.append(("full", i, n, 2 * (b.n_w + b.n_z))); n += 2 * (b.n_w + b.n_z)
+        self.n = n
+        lo = -np.ones(n); hi = np.ones(n)
+        self.bounds = sopt.Bounds(lo, hi)
+
+    def _uv(self, p, i, o):
+        b = self.bs.blocks[i]
+        nw, nz = b.n_w, b.n_z
+        u = p[o:o + nw] + 1j * p[o + nw:o + 2 * nw]
+        v = p[o + 2 * nw:o + 2 * nw + nz] + 1j * p[o + 2 * nw + nz:o + 2 * (nw + nz)]
+        return u, v
+
+    def Q(self, p):
+        bs = self.bs
+        Q = np.zeros((bs.n_w, bs.n_z), complex)
+        for kind, i, o, _ in self.layout:
+            b, ws, zs = bs.blocks[i], bs.w_slice(i), bs.z_slice(i)
+            if kind == "real":
+                Q[ws, zs] = p[o] * np.eye(b.n_w)
+            elif kind == "complex":
+                Q[ws, zs] = (p[o] + 1j * p[o + 1]) * np.eye(b.n_w)
+            else:
+                u, v = self._uv(p, i, o)
+                Q[ws, zs] = np.outer(u, v.conj())
+        return Q
+
+    def params(self, Q):
+        """Parameters of an admissible ``Q`` (real blocks: real part; full blocks: top singular pair)."""
+        bs = self.bs
+        p = np.zeros(self.n)
+        for kind, i, o, _ in self.layout:
+            b, ws, zs = bs.blocks[i], bs.w_slice(i), bs.z_slice(i)
+            blk = np.asarray(Q[ws, zs], complex)
+            if kind == "real":
+                p[o] = np.clip(np.real(np.trace(blk)) / b.n_w, -1, 1)
+            elif kind == "complex":
+                c = np.trace(blk) / b.n_w
+                c = c / max(1.0, abs(c))
+                p[o], p[o + 1] = c.real, c.imag
+            else:
+                U, s, Vh = np.linalg.svd(blk)
+                sig = min(float(s[0]), 1.0)
+                u = U[:, 0] * np.sqrt(sig); v = Vh[0].conj() * np.sqrt(sig)
+                nw, nz = b.n_w, b.n_z
+                p[o:o + nw], p[o + nw:o + 2 * nw] = u.real, u.imag
+                p[o + 2 * nw:o + 2 * nw + nz], p[o + 2 * nw + nz:o + 2 * (nw + nz)] = v.real, v.imag
+        return p
+
+    def negate(self, p):
+        """Parameters of ``-Q``."""
+        q = p.copy()
+        for kind, i, o, size in self.layout:
+            if kind == "full":
+                nw = self.bs.blocks[i].n_w
+                q[o:o + 2 * nw] *= -1          # u -> -u
+            else:
+                q[o:o + size] *= -1
+        return q
+
+    def dlambda(self, p, yhat, x, c):
+        """Complex ``d lambda / d p`` for ``lambda`` with right vector ``x`` (``M Q x = lambda x``),
+        ``yhat = M^H y`` (``y`` the left vector) and ``c = y^H x``."""
+        bs = self.bs
+        out = np.zeros(self.n, complex)
+        for kind, i, o, _ in self.layout:
+            ws, zs = bs.w_slice(i), bs.z_slice(i)
+            yi, xi = yhat[ws], x[zs]
+            if kind == "real":
+                out[o] = np.vdot(yi, xi) / c
+            elif kind == "complex":
+                s = np.vdot(yi, xi) / c
+                out[o], out[o + 1] = s, 1j * s
+            else:
+                b = bs.blocks[i]
+                nw, nz = b.n_w, b.n_z
+                u, v = self._uv(p, i, o)
+                vx = np.vdot(v, xi)                # v^H x_i
+                yu = np.vdot(yi, u)                # yhat_i^H u
+                du = yi.conj() * vx / c            # d lambda / d Re u_k
+                out[o:o + nw], out[o + nw:o + 2 * nw] = du, 1j * du
+                dv = yu * xi / c                   # d lambda / d Re v_k (v enters conjugated)
+                out[o + 2 * nw:o + 2 * nw + nz], out[o + 2 * nw + nz:o + 2 * (nw + nz)] = dv, -1j * dv
+        return out
+
+    def norm_constraints(self):
+        """SLSQP inequality constraints ``1 - a^2 - b^2 >= 0``, ``1 - |u|^2 >= 0``, ``1 - |v|^2 >= 0``."""
+        groups = []
+        for kind, i, o, size in self.layout:
+            if kind == "complex":
+                groups.append(np.arange(o, o + 2))
+            elif kind == "full":
+                b = self.bs.blocks[i]
+                nw, nz = b.n_w, b.n_z
+                groups.append(np.r_[o:o + nw, o + nw:o + 2 * nw])
+                groups.append(np.r_[o + 2 * nw:o + 2 * nw + nz, o + 2 * nw + nz:o + 2 * (nw + nz)])
+        if not groups:
+            return []
+        n = self.n
+
+        def fun(p):
+            return np.array([1.0 - np.sum(p[g] ** 2) for g in groups])
+
+        def jac(p):
+            J = np.zeros((len(groups), n))
+            for k, g in enumerate(groups):
+                J[k, g] = -2 * p[g]
+            return J
+        return [dict(type="ineq", fun=fun, jac=jac)]
+
+    def project(self, p):
+        """Nearest admissible parameters (clip the boxes, shrink the norm groups to <= 1)."""
+        q = np.clip(p, -1, 1)
+        for kind, i, o, size in self.layout:
+            if kind == "complex":
+                r = np.hypot(q[o], q[o + 1])
+                if r > 1:
+                    q[o:o + 2] /= r
+            elif kind == "full":
+                b = self.bs.blocks[i]
+                nw, nz = b.n_w, b.n_z
+                for g in (np.r_[o:o + 2 * nw], np.r_[o + 2 * nw:o + 2 * (nw + nz)]):
+                    r = np.linalg.norm(q[g])
+                    if r > 1:
+                        q[g] /= r
+        return q
+
+
+class _EigenTracker:
+    """The eigenvalue of ``M Q(p)`` followed by the local optimizer (closest to a reference point)."""
+
+    def __init__(self, M, qp, ref):
+        self.M, self.qp, self.ref = M, qp, complex(ref)
+        self._key, self._val = None, None
+
+    def eval(self, p):
+        key = p.tobytes()
+        if key != self._key:
+            A = self.M @ self.qp.Q(p)
+            lam, VL, VR = sla.eig(A, left=True, right=True)
+            k = int(np.argmin(np.abs(lam - self.ref)))
+            x, y = VR[:, k], VL[:, k]
+            c = np.vdot(y, x)
+            if abs(c) < 1e-14 * np.linalg.norm(x) * np.linalg.norm(y):      # defective: no derivative
+                grad = np.zeros(self.qp.n, complex)
+            else:
+                grad = self.qp.dlambda(p, self.M.conj().T @ y, x, c)
+            self._key, self._val = key, (lam[k], grad)
+        return self._val
+
+    def f(self, p):
+        lam, g = self.eval(p)
+        return -lam.real, -g.real
+
+    def h(self, p):
+        lam, g = self.eval(p)
+        return np.array([lam.imag]), g.imag[None, :]
+
+
+def _best_real_candidate(M, qp, p):
+    """(p, lambda) with lambda the eigenvalue of ``M Q(p)`` most likely to be made real and large:
+    maximal ``|Re lambda| - |Im lambda|``, with ``p`` negated if ``Re lambda < 0``."""
+    lam = np.linalg.eigvals(M @ qp.Q(p))
+    k = int(np.argmax(np.abs(lam.real) - np.abs(lam.imag)))
+    if lam[k].real < 0:
+        return qp.negate(p), -lam[k]
+    return p, lam[k]
+
+
+def _make_real(M, qp, p, lam, iters=30):
+    """Minimum-norm Newton steps on ``Im lambda(p) = 0`` (kept admissible); returns (p, lambda)."""
+    tr = _EigenTracker(M, qp, lam)
+    for _ in range(iters):
+        lam, g = tr.eval(p)
+        if abs(lam.imag) <= 1e-15 * max(abs(lam), 1e-300):
+            break
+        gi = g.imag
+        nn = float(gi @ gi)
+        if nn == 0:
+            break
+        p_new = qp.project(p - lam.imag * gi / nn)
+        lam_new, _ = tr.eval(p_new)
+        if abs(lam_new.imag) >= abs(lam.imag):
+            break
+        p, tr.ref = p_new, lam_new
+    lam, _ = tr.eval(p)
+    return p, lam
+
+
+def _local_lower(M, qp, p0, opts):
+    """One local maximization of a real eigenvalue of ``M Q(p)`` from ``p0``; returns (lower, Delta)
+    with Delta certified, or (0, None)."""
+    p0, lam0 = _best_real_candidate(M, qp, qp.project(p0))
+    tr = _EigenTracker(M, qp, lam0)
+
+    def cb(xk, *args):
+        tr.ref = tr.eval(xk)[0]
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        res = sopt.minimize(tr.f, p0, jac=True, method="SLSQP", bounds=qp.bounds,
+                            constraints=[dict(type="eq", fun=lambda p: tr.h(p)[0], jac=lambda p: tr.h(p)[1])]
+                            + qp.norm_constraints(),
+                            callback=cb, options=dict(maxiter=opts.lower_iter, ftol=1e-12))
+    cands = [(qp.project(res.x), tr.eval(res.x)[0] if res.x is not None else lam0), (p0, lam0)]
+    best = (0.0, None)
+    for p, lam in cands:
+        p, lam = _make_real(M, qp, p, lam)
+        got = _delta_of(M, qp, p, lam)
+        if got[0] > best[0]:
+            best = got
+    return best
+
+
+def _delta_of(M, qp, p, lam):
+    """Certified ``Delta = Q(p) / Re lambda`` (lower bound ``1 / sigma_max(Delta)``) or (0, None)."""
+    if not (lam.real > 0 and abs(lam.imag) <= 1e-12 * abs(lam)):
+        return 0.0, None
+    Delta = qp.Q(p) / lam.real
+    try:
+        nD = check_perturbation(M, qp.bs, Delta)
+    except VerificationError:
+        return 0.0, None
+    if nD <= 0:
+        return 0.0, None
+    return 1.0 / nD, Delta
+
+
+def _unit(bs, S):
+    """``S`` scaled so its largest block has spectral norm 1 (unchanged if zero)."""
+    m = max(np.linalg.norm(S[bs.w_slice(i), bs.z_slice(i)], 2) for i in range(len(bs)))
+    return S / m if m > 0 else S
+
+
+def _start_from_vectors(bs, z, w):
+    """Admissible ``Q`` aligning ``Q z`` with ``w`` blockwise (real blocks: the real least-squares
+    scalar, normalized so the largest block has norm 1)."""
+    Q = np.zeros((bs.n_w, bs.n_z), complex)
+    for i, b in enumerate(bs.blocks):
+        zs, ws = bs.z_slice(i), bs.w_slice(i)
+        zi, wi = z[zs], w[ws]
+        nz, nw = np.linalg.norm(zi), np.linalg.norm(wi)
+        if nz == 0 or nw == 0:
+            continue
+        if b.real:
+            Q[ws, zs] = np.real(np.vdot(zi, wi)) / nz ** 2 * np.eye(b.n_w)
+        elif b.kind == "repeated":
+            c = np.vdot(zi, wi)
+            Q[ws, zs] = (c / abs(c) if abs(c) > 0 else 1.0) * np.eye(b.n_w)
+        else:
+            Q[ws, zs] = np.outer(wi, zi.conj()) / (nz * nw)
+    return _unit(bs, Q)
+
+
+def mixed_mu_lower_bound(M, blocks: BlockStructure, *, options: MixedMuOptions | None = None,
+                         starts=(), target: float | None = None, power_start: bool = True):
+    """Certified lower bound of the mixed mu and its destabilizing perturbation.
+
+    Maximizes a real eigenvalue of ``M Q`` over admissible ``Q``
+    (``mu = max rho_R(M Q)``, Young & Doyle 1990) by local optimization from
+    several starts (module docstring); every candidate is certified by
+    :func:`check_perturbation`.
+
+    Parameters
+    ----------
+    M : array_like
+        ``blocks.n_z x blocks.n_w``.
+    blocks : BlockStructure
+    options : MixedMuOptions, optional
+    starts : sequence of ndarray
+        Initial ``Q`` (``n_w x n_z``, in the structure, e.g. the neighbouring
+        frequency's perturbation), tried first; then the complex power-iteration
+        start (if ``power_start``) and ``options.n_random`` seeded random starts.
+    target : float, optional
+        A known upper bound: remaining starts are skipped once the lower bound
+        is within ``1e-6`` (relative) of it.
+    power_start : bool
+        Add the start from the complex power iteration of :func:`mu.mu_lower_bound`
+        (real blocks treated as complex, then projected on the reals).
+
+    Returns
+    -------
+    lower : float
+        ``1 / sigma_max(Delta)`` (0 if no real eigenvalue was found).
+    Delta : ndarray or None
+        ``n_w x n_z``, real on the real blocks, ``det(I - M Delta) = 0``.
+    info : dict
+        ``starts`` tried.
+    """
+    opts = options or _DEFAULT
+    bs = _check_structure(blocks)
+    M = bs.check_matrix(M)
+    qp = _QParams(bs)
+    rng = np.random.default_rng(opts.seed)
+    cand = [np.asarray(S, complex) for S in starts]
+    if power_start:   # complex power iteration (real blocks treated as complex), projected on the reals
+        _, Dc, _ = mu_lower_bound(M, bs, n_random=1, seed=opts.seed, max_iter=100)
+        if Dc is not None:
+            cand.append(Dc)
+    best = (0.0, None)
+    tried = 0
+    todo = [qp.params(_unit(bs, S)) for S in cand]
+    todo += [qp.project(rng.uniform(-1, 1, qp.n)) for _ in range(opts.n_random)]
+    for p0 in todo:
+        if target is not None and best[0] >= target * (1 - 1e-6):
+            break
+        tried += 1
+        got = _local_lower(M, qp, p0, opts)
+        if got[0] > best[0]:
+            best = got
+    return best[0], best[1], {"starts": tried}
+
+
+# ===================================================================================== upper bound
+_LMI_CACHE: dict = {}
+
+
+def _lmi_for(bs, cap):
+    """The compiled D-G LMI of a structure (one per structure and cap, reused across frequencies)."""
+    key = (structure_to_array(bs).tobytes(), float(cap))
+    if key not in _LMI_CACHE:
+        if len(_LMI_CACHE) > 16:
+            _LMI_CACHE.clear()
+        _LMI_CACHE[key] = _DGLmi(bs, cap)
+    return _LMI_CACHE[key]
+
+
+def _complex_start(M, bs, opts):
+    """Certificate of the complex D-scaling bound (``mu.mu_upper_bound``, fast stages): ``X = D^H D``, ``G = 0``."""
+    _, dscales, _ = mu_upper_bound(M, bs, lmi=False)
+    SL, SR = bs.scaling_matrices(dscales)
+    return _certify(M, bs, SL.conj().T @ SL, SR.conj().T @ SR, np.zeros((bs.n_w, bs.n_z), complex), opts)
+
+
+def mixed_mu_upper_bound(M, blocks: BlockStructure, *, options: MixedMuOptions | None = None,
+                         lower: float = 0.0, warm: DGCertificate | None = None):
+    """D-G upper bound of the mixed mu (Fan, Tits & Doyle 1991), certified in numpy.
+
+    Bisection on ``beta`` between ``lower`` and the best start certificate
+    (the complex D-scaling bound and ``warm``); at each ``beta`` the LMI
+    ``M^H D_L M + j(G M - M^H G^H) - beta^2 D_R <= t I`` is minimized over
+    ``(D, G, t)`` and the returned scalings are certified by
+    ``_certify`` (pencil eigenvalue, then :func:`dg_certificate_margin`).
+
+    Parameters
+    ----------
+    M : array_like
+        ``blocks.n_z x blocks.n_w``.
+    blocks : BlockStructure
+    options : MixedMuOptions, optional
+    lower : float
+        A known lower bound of mu (bisection floor).
+    warm : DGCertificate, optional
+        Scalings of a neighbouring problem (re-certified for this ``M``).
+
+    Returns
+    -------
+    DGCertificate
+        ``beta`` is the bound; ``margin <= options.cert_tol``.
+    info : dict
+        ``lmi_solves``, ``start`` (which start gave the bracket top).
+
+    Raises
+    ------
+    SolverError
+        If no certificate could be produced at all (should not happen: the
+        complex bound always gives one).
+    """
+    opts = options or _DEFAULT
+    bs = _check_structure(blocks)
+    M = bs.check_matrix(M)
+    best, start = _start_certificate(M, bs, opts, warm)
+    return _improve_upper(M, bs, opts, lower, best, start)
+
+
+def _start_certificate(M, bs, opts, warm):
+    """Best of the complex-bound certificate and ``warm`` re-certified at ``M``; (certificate, name)."""
+    best, start = _complex_start(M, bs, opts), "complex"
+    if warm is not None:
+        cw = _certify(M, bs, np.asarray(warm.D_left, complex), np.asarray(warm.D_right, complex),
+                      np.asarray(warm.G, complex), opts)
+        if cw is not None and (best is None or cw.beta < best.beta):
+            best, start = cw, "warm"
+    if best is None:
+        raise SolverError("mixed_mu_upper_bound: the complex D-scaling start gave no certifiable scaling "
+                          "(M badly scaled?); check M for huge or tiny entries")
+    return best, start
+
+
+def _improve_upper(M, bs, opts, lower, best, start):
+    """Improve the certificate ``best`` by the GEVP iteration of ``options.method``; (certificate, info).
+
+    ``"dinkelbach"``: the normalized Dinkelbach iteration for generalized
+    fractional programs (Crouzeix, Ferland & Schaible 1986): at ``beta_k`` (the
+    certified bound of the last scalings ``X_k``) minimize ``t`` subject to
+    ``A(X) - beta_k^2 D_R(X) <= t D_R(X_k)``; the new scalings' pencil value
+    ``beta_{k+1} <= beta_k`` converges superlinearly to the optimal ``beta``.
+    The first step is tried at ``lower (1 + rtol / 2)`` when the lower bound is
+    close (it is often tight).  ``"bisection"``: bisection on ``beta`` in
+    ``[lower, best.beta]`` with ``... <= t I``.  Both stop when
+    ``upper - lower <= rtol upper`` or a step gains less than ``rtol / 10``.
+    """
+    info = {"lmi_solves": 0, "start": start}
+    lo, hi = max(float(lower), 0.0), best.beta
+    if hi <= 1e-14 * np.linalg.norm(M, 2) or hi - lo <= opts.rtol * hi:
+        return best, info
+    lmi = _lmi_for(bs, opts.cap)
+    lmi.set_matrix(M)
+
+    def step(beta, rhs):
+        cand, _ = lmi.solve(beta, opts.solver, rhs=rhs)
+        info["lmi_solves"] += 1
+        return _certify(M, bs, *cand, opts) if cand is not None else None
+
+    if opts.method == "dinkelbach":
+        beta = lo * (1 + 0.5 * opts.rtol) if lo > 0.5 * hi else hi
+        while info["lmi_solves"] < opts.max_solves:
+            cert = step(beta, best.D_right)
+            gained = cert is not None and cert.beta < best.beta * (1 - 0.1 * opts.rtol)
+            if cert is not None and cert.beta < best.beta:
+                best, info["start"] = cert, "lmi"
+            if best.beta - lo <= opts.rtol * best.beta or best.beta <= 1e-14 * np.linalg.norm(M, 2):
+                break
+            if not gained and beta >= best.beta * (1 - 1e-12):
+                break
+            beta = best.beta
+        return best, info
+    first = True
+    while hi - lo > opts.rtol * hi and info["lmi_solves"] < opts.max_solves:
+        if first and lo > 0.5 * hi:
+            beta = lo * (1 + 0.5 * opts.rtol)       # the lower bound is often tight: try it first
+        elif lo > 0.5 * hi:
+            beta = 0.5 * (lo + hi)
+        else:
+            beta = np.sqrt(max(lo, 1e-3 * hi) * hi)
+        first = False
+        cert = step(beta, None)
+        if cert is not None and cert.beta < hi:
+            best, hi = cert, cert.beta
+            info["start"] = "lmi"
+        if hi <= 1e-14 * np.linalg.norm(M, 2):
+            break
+        if cert is None or cert.beta > beta * (1 + 1e-7):
+            lo = beta
+    return best, info
+
+
+# ===================================================================================== both bounds
+@dataclass
+class MixedMuBounds:
+    """Bounds of the mixed mu of one constant matrix, both certified in numpy.
+
+    Attributes
+    ----------
+    upper : float
+        ``mu(M) <= upper``, certified by ``certificate`` (FTD91 LMI).
+    lower : float
+        ``mu(M) >= lower = 1 / sigma_max(perturbation)`` (0 if none was found).
+    certificate : DGCertificate
+        ``D_left``, ``D_right``, ``G`` and ``beta = upper``.
+    perturbation : ndarray or None
+        ``Delta`` (``n_w x n_z``), real on the real blocks, ``det(I - M Delta) = 0``.
+    info : dict
+        ``lmi_solves``, ``lower_starts``, ``start``.
+    """
+
+    upper: float
+    lower: float
+    certificate: DGCertificate
+    perturbation: np.ndarray | None
+    info: dict = field(default_factory=dict)
+
+    @property
+    def D_left(self):
+        return self.certificate.D_left
+
+    @property
+    def D_right(self):
+        return self.certificate.D_right
+
+    @property
+    def G(self):
+        return self.certificate.G
+
+
+def _null_vector_start(M, bs, cert):
+    """Admissible ``Q`` from the top eigenvector ``w`` of the certificate's LMI matrix (``z = M w``):
+    at a tight bound ``w = Delta z`` for the worst ``Delta``."""
+    H = _lmi_matrix(M, cert.D_left, cert.D_right, cert.G, cert.beta)
+    lam, V = np.linalg.eigh(H)
+    w = V[:, -1]
+    return _start_from_vectors(bs, M @ w, w)
+
+
+def mixed_mu_bounds(M, blocks: BlockStructure, *, options: MixedMuOptions | None = None,
+                    warm: MixedMuBounds | None = None) -> MixedMuBounds:
+    """Upper and lower bounds of the mixed real/complex mu of a constant matrix.
+
+    1. start certificate: the complex D-scaling bound (or ``warm``'s scalings,
+       re-certified, if better);
+    2. lower bound (:func:`mixed_mu_lower_bound`) from the structured starts only:
+       ``warm``'s perturbation, the start certificate's near-null vector, the
+       complex power iteration;
+    3. the D-G LMI iteration (``options.method``) down to the lower bound;
+    4. if a gap above ``options.rtol`` remains, more lower-bound starts: the
+       final certificate's near-null vector and ``options.n_random`` seeded
+       random points.
+
+    Parameters
+    ----------
+    M : array_like
+        ``blocks.n_z x blocks.n_w`` complex matrix.
+    blocks : BlockStructure
+        Real blocks: ``Block("repeated", r, r, real=True)``.
+    options : MixedMuOptions, optional
+    warm : MixedMuBounds, optional
+        Result at a neighbouring matrix (frequency sweep warm start).
+
+    Returns
+    -------
+    MixedMuBounds
+    """
+    opts = options or _DEFAULT
+    bs = _check_structure(blocks)
+    M = bs.check_matrix(M)
+    if not np.any(M):
+        z = np.zeros((bs.n_w, bs.n_z), complex)
+        cert = DGCertificate(0.0, np.eye(bs.n_z, dtype=complex), np.eye(bs.n_w, dtype=complex), z, 0.0)
+        return MixedMuBounds(0.0, 0.0, cert, None, {"lmi_solves": 0, "lower_starts": 0, "start": "zero"})
+    wc = warm.certificate if warm is not None else None
+    cert0, start = _start_certificate(M, bs, opts, wc)
+    # 1. structured starts only: the neighbouring perturbation, the certificate's near-null vector,
+    #    the complex power iteration
+    starts = [warm.perturbation] if warm is not None and warm.perturbation is not None else []
+    starts.append(_null_vector_start(M, bs, cert0))
+    lower, Delta, linfo = mixed_mu_lower_bound(M, bs, options=replace(opts, n_random=0), starts=starts,
+                                               target=cert0.beta)
+    info = {"lower_starts": linfo["starts"]}
+    # 2. D-G LMI iteration
+    cert, uinfo = _improve_upper(M, bs, opts, lower, cert0, start)
+    info.update(uinfo)
+    # 3. a gap remains: random starts and the final certificate's near-null vector
+    if cert.beta - lower > opts.rtol * cert.beta:
+        l2, D2, i2 = mixed_mu_lower_bound(M, bs, options=opts, starts=[_null_vector_start(M, bs, cert)],
+                                          target=cert.beta, power_start=False)
+        info["lower_starts"] += i2["starts"]
+        if l2 > lower:
+            lower, Delta = l2, D2
+    if lower > cert.beta * (1 + 1e-6):
+        raise VerificationError(f"mixed_mu_bounds: certified lower bound {lower:.8g} exceeds the certified "
+                                f"upper bound {cert.beta:.8g}; report this matrix")
+    return MixedMuBounds(upper=float(cert.beta), lower=float(lower), certificate=cert, perturbation=Delta,
+                         info=info)
+
+
+# ===================================================================================== frequency sweep
+@dataclass
+class MixedMuFrequencyResponse:
+    """Mixed-mu bounds of ``N(j w)`` over a frequency grid, with their certificates.
+
+    Attributes
+    ----------
+    omega : ndarray
+        Frequencies (rad/s), ``k`` of them.
+    upper, lower : ndarray
+        Certified bounds at each frequency.
+    D_left, D_right, G : ndarray
+        ``k x n_z x n_z``, ``k x n_w x n_w`` and ``k x n_w x n_z`` (complex): the
+        D-G certificate of ``upper`` at each frequency (FTD91 LMI).
+    perturbations : list
+        Per frequency, the certified destabilizing ``Delta`` (or None).
+    M : ndarray
+        ``k x n_z x n_w``: ``N(j w)``.
+    peak_upper, peak_frequency : float
+        Largest upper bound and its frequency.
+    peak_lower, omega_lower : float
+        Largest lower bound and its frequency.
+    Delta_lower : ndarray or None
+        The worst perturbation at ``omega_lower``: ``det(I - N(j omega_lower) Delta) = 0``,
+        ``sigma_max(Delta) = 1 / peak_lower``.
+    blocks : BlockStructure
+    info : dict
+        ``lmi_solves`` (total), ``lower_starts`` (total).
+    """
+
+    omega: np.ndarray
+    upper: np.ndarray
+    lower: np.ndarray
+    D_left: np.ndarray
+    D_right: np.ndarray
+    G: np.ndarray
+    perturbations: list
+    M: np.ndarray
+    peak_upper: float
+    peak_frequency: float
+    peak_lower: float
+    omega_lower: float
+    Delta_lower: np.ndarray | None
+    blocks: BlockStructure
+    info: dict = field(default_factory=dict)
+
+
+def _check_system(sys, blocks, what="sys"):
+    if not isinstance(sys, (control.StateSpace, control.TransferFunction)):
+        raise ConfigError(f"{what} must be a control.StateSpace (got {type(sys).__name__})")
+    sys = control.ss(sys)
+    if sys.noutputs != blocks.n_z or sys.ninputs != blocks.n_w:
+        raise ConfigError(f"{what} has {sys.noutputs} outputs and {sys.ninputs} inputs, but {blocks!r} "
+                          f"needs {blocks.n_z} outputs (z) and {blocks.n_w} inputs (w)")
+    return sys
+
+
+def mixed_mu_frequency_response(sys, omega, blocks: BlockStructure, *, options: MixedMuOptions | None = None,
+                                warm_start: bool = True) -> MixedMuFrequencyResponse:
+    """Mixed-mu bounds of a system over a frequency grid.
+
+    At each frequency :func:`mixed_mu_bounds` of ``N(j w)``; with ``warm_start``
+    the previous frequency's D-G scalings (re-certified) and perturbation are
+    the first starts of the next one.
+
+    Parameters
+    ----------
+    sys : control.StateSpace
+        ``N(s)`` with inputs ``[w_1, ..., w_k]`` and outputs ``[z_1, ..., z_k]``
+        in block order (e.g. the robust-stability loop ``z_Delta <- w_Delta``).
+        Its stability is not checked here (mu is only meaningful for a stable ``N``).
+    omega : array_like
+        Frequencies (rad/s, >= 0); peaks are grid peaks.
+    blocks : BlockStructure
+    options : MixedMuOptions, optional
+    warm_start : bool
+
+    Returns
+    -------
+    MixedMuFrequencyResponse
+    """
+    bs = _check_structure(blocks)
+    sys = _check_system(sys, bs)
+    omega = np.atleast_1d(np.asarray(omega, float))
+    if omega.size == 0 or np.any(omega < 0) or not np.all(np.isfinite(omega)):
+        raise ConfigError("mixed_mu_frequency_response: omega must be a non-empty array of finite "
+                          "frequencies >= 0")
+    Ms = frequency_response_matrices(sys, omega)
+    res, prev = [], None
+    for M in Ms:
+        r = mixed_mu_bounds(M, bs, options=options, warm=prev if warm_start else None)
+        res.append(r)
+        prev = r
+    up = np.array([r.upper for r in res]); lo = np.array([r.lower for r in res])
+    iu, il = int(np.argmax(up)), int(np.argmax(lo))
+    return MixedMuFrequencyResponse(
+        omega=omega, upper=up, lower=lo,
+        D_left=np.array([r.D_left for r in res]), D_right=np.array([r.D_right for r in res]),
+        G=np.array([r.G for r in res]), perturbations=[r.perturbation for r in res], M=Ms,
+        peak_upper=float(up[iu]), peak_frequency=float(omega[iu]), peak_lower=float(lo[il]),
+        omega_lower=float(omega[il]), Delta_lower=res[il].perturbation, blocks=bs,
+        info={"lmi_solves": int(sum(r.info.get("lmi_solves", 0) for r in res)),
+              "lower_starts": int(sum(r.info.get("lower_starts", 0) for r in res))})
+
+
+# ===================================================================================== certificate files
+def write_certificate(path, response: MixedMuFrequencyResponse, sys=None) -> Path:
+    """Write the certificates of a sweep as a plain ``.npz`` (no pickles), checkable with numpy alone.
+
+    Keys (issue 11, "Certificates on disk"): ``omega`` (k), ``upper`` (k),
+    ``lower`` (k), ``D`` (k x r x r complex, when the structure is square so
+    ``D_L = D_R``; otherwise ``D_left`` and ``D_right``), ``G`` (k x n_w x n_z
+    complex), ``omega_lower`` and ``Delta_lower`` (n_w x n_z complex; an
+    all-zero matrix with ``lower = 0`` when no perturbation was found), plus
+    ``M`` (k x n_z x n_w: ``N(j w)``, so the LMIs can be evaluated without the
+    system), ``blk`` (the structure as a ``mussv`` block array,
+    :func:`structure_to_array`), ``cert_tol`` and, if ``sys`` is given, its
+    ``A``, ``B``, ``C``, ``Dss`` (to recompute ``M``).  Every stored bound
+    satisfies ``M^H D_L M + j(G M - M^H G^H) - upper^2 D_R <= 0`` (relative
+    eigenvalue ``<= cert_tol``); :func:`check_certificate_file` checks it.
+    """
+    r = response
+    bs = r.blocks
+    data = dict(omega=r.omega, upper=r.upper, lower=r.lower, G=r.G, M=r.M,
+                omega_lower=np.float64(r.omega_lower), blk=structure_to_array(bs),
+                cert_tol=np.float64(_DEFAULT.cert_tol))
+    if bs.n_z == bs.n_w and all(b.n_w == b.n_z for b in bs) and np.array_equal(r.D_left, r.D_right):
+        data["D"] = r.D_right
+    else:
+        data["D_left"], data["D_right"] = r.D_left, r.D_right
+    data["Delta_lower"] = (r.Delta_lower if r.Delta_lower is not None
+                           else np.zeros((bs.n_w, bs.n_z), complex))
+    if sys is not None:
+        A, B, C, D = control.ssdata(_check_system(sys, bs))
+        data.update(A=A, B=B, C=C, Dss=D)
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with open(path, "wb") as fh:
+        np.savez(fh, **data)
+    return path
+
+
+def read_certificate(path) -> dict:
+    """The arrays of a certificate file (``np.load`` without pickles), ``D_left``/``D_right`` filled
+    from ``D`` for square structures."""
+    with np.load(Path(path), allow_pickle=False) as f:
+        d = {k: f[k] for k in f.files}
+    if "D" in d:
+        d.setdefault("D_left", d["D"]); d.setdefault("D_right", d["D"])
+    return d
+
+
+def _certificate_report(d, tol):
+    """Pure-numpy check of certificate arrays (no lmicontrol names: can be copied out and run alone).
+
+    Returns a dict: ``max_margin`` (largest relative LMI eigenvalue over the
+    grid), ``min_eig_D``, ``structure_ok``, ``delta_sigma_min`` (smallest
+    singular value of ``I - M Delta_lower`` relative to ``1 + |M| |Delta|``),
+    ``delta_norm_times_lower`` (should be 1), ``M_mismatch`` (if ``A, B, C,
+    Dss`` are stored), ``failures`` (list of messages) and ``ok``.
+    """
+    fails = []
+    omega, up, lo = (np.asarray(d[k], float) for k in ("omega", "upper", "lower"))
+    Ms, G = np.asarray(d["M"], complex), np.asarray(d["G"], complex)
+    DL = np.asarray(d["D_left"] if "D_left" in d else d["D"], complex)
+    DR = np.asarray(d["D_right"] if "D_right" in d else d["D"], complex)
+    blk = np.asarray(d["blk"], int)
+    k = omega.size
+    if not (up.shape == lo.shape == (k,) and Ms.shape[0] == DL.shape[0] == DR.shape[0] == G.shape[0] == k):
+        return dict(ok=False, failures=["array lengths differ from len(omega)"])
+    # block offsets: [m n] full m x n (Delta rows m = n_w, columns n = n_z); [r 0] complex, [-r 0] real scalar
+    z0 = w0 = 0
+    blocks = []
+    for m, n in blk:
+        if n == 0:
+            r = abs(int(m)); blocks.append(("rep", m < 0, slice(w0, w0 + r), slice(z0, z0 + r))); w0 += r; z0 += r
+        else:
+            blocks.append(("full", False, slice(w0, w0 + int(m)), slice(z0, z0 + int(n)))); w0 += int(m); z0 += int(n)
+    nw, nz = w0, z0
+    if Ms.shape[1:] != (nz, nw) or DL.shape[1:] != (nz, nz) or DR.shape[1:] != (nw, nw) or G.shape[1:] != (nw, nz):
+        return dict(ok=False, failures=["array shapes do not fit the block structure 'blk'"])
+    herm = lambda X: 0.5 * (X + X.conj().T)
+    margins, mineig, struct_ok = np.empty(k), np.inf, True
+    for i in range(k):
+        M, L, R, Gi, b = Ms[i], DL[i], DR[i], G[i], up[i]
+        # structure of D and G
+        mL = np.zeros(L.shape, bool); mR = np.zeros(R.shape, bool); mG = np.zeros(Gi.shape, bool)
+        sc = np.abs(R).max()
+        for kind, real, ws, zs in blocks:
+            mL[zs, zs] = True; mR[ws, ws] = True
+            if kind == "full":
+                d0 = R[ws, ws][0, 0]
+                n1, n2 = ws.stop - ws.start, zs.stop - zs.start
+                if (np.abs(R[ws, ws] - d0 * np.eye(n1)).max() > 1e-9 * sc
+                        or np.abs(L[zs, zs] - d0 * np.eye(n2)).max() > 1e-9 * sc):
+                    struct_ok = False
+            elif np.abs(R[ws, ws] - L[zs, zs]).max() > 1e-9 * sc:
+                struct_ok = False
+            if real:
+                mG[ws, zs] = True
+                if np.abs(Gi[ws, zs] - Gi[ws, zs].conj().T).max() > 1e-9 * max(np.abs(Gi).max(), 1e-300):
+                    struct_ok = False
+        if (np.abs(L[~mL]).max(initial=0) > 1e-9 * sc or np.abs(R[~mR]).max(initial=0) > 1e-9 * sc
+                or np.abs(Gi[~mG]).max(initial=0) > 1e-9 * max(sc, np.abs(Gi).max())):
+            struct_ok = False
+        e = min(np.linalg.eigvalsh(herm(L)).min(), np.linalg.eigvalsh(herm(R)).min())
+        mineig = min(mineig, e / sc)
+        GM = Gi @ M
+        H = herm(M.conj().T @ L @ M + 1j * (GM - GM.conj().T) - b ** 2 * R)
+        nM = np.linalg.norm(M, 2)
+        scale = nM ** 2 * np.linalg.norm(L, 2) + b ** 2 * np.linalg.norm(R, 2) + 2 * np.linalg.norm(Gi, 2) * nM
+        margins[i] = np.linalg.eigvalsh(H).max() / max(scale, 1e-300)
+    if not struct_ok:
+        fails.append("D or G is not in the scaling set of the structure")
+    if not mineig > 0:
+        fails.append("D is not positive definite at some frequency")
+    if not margins.max() <= tol:
+        i = int(np.argmax(margins))
+        fails.append(f"the D-G LMI fails at omega = {omega[i]:.6g} (relative eigenvalue {margins[i]:.3g} > {tol:.1g})")
+    if np.any(lo > up * (1 + 1e-6)):
+        fails.append("lower > upper at some frequency")
+    out = dict(max_margin=float(margins.max()), min_eig_D=float(mineig), structure_ok=bool(struct_ok))
+    # the worst perturbation
+    Dl, wl = np.asarray(d["Delta_lower"], complex), float(d["omega_lower"])
+    il = int(np.argmin(np.abs(omega - wl)))
+    if np.any(Dl):
+        M = Ms[il]
+        nD = np.linalg.norm(Dl, 2)
+        smin = np.linalg.svd(np.eye(nz) - M @ Dl, compute_uv=False).min() / (1 + np.linalg.norm(M, 2) * nD)
+        mask = np.zeros(Dl.shape, bool)
+        ok_delta = True
+        for kind, real, ws, zs in blocks:
+            mask[ws, zs] = True
+            blkD = Dl[ws, zs]
+            if kind == "rep":
+                if np.abs(blkD - blkD[0, 0] * np.eye(blkD.shape[0])).max() > 1e-12 * nD:
+                    ok_delta = False
+                if real and np.abs(blkD.imag).max() > 0:
+                    ok_delta = False
+        if np.abs(Dl[~mask]).max(initial=0) > 0:
+            ok_delta = False
+        out.update(delta_sigma_min=float(smin), delta_norm_times_lower=float(nD * lo[il]))
+        if not ok_delta:
+            fails.append("Delta_lower is not in the structure (or complex on a real block)")
+        if not smin <= 1e-9:
+            fails.append(f"I - M(j omega_lower) Delta_lower is not singular (relative sigma_min {smin:.3g})")
+        if abs(nD * lo[il] - 1) > 1e-8 or abs(omega[il] - wl) > 1e-12 * max(1.0, wl):
+            fails.append("sigma_max(Delta_lower) != 1 / lower at omega_lower")
+        if abs(lo[il] - lo.max()) > 1e-12 * lo.max():
+            fails.append("omega_lower is not the peak of the lower bound")
+    elif lo.max() > 0:
+        fails.append("Delta_lower is zero but the lower bound is positive")
+    if all(key in d for key in ("A", "B", "C", "Dss")):
+        A, B, C, Dss = (np.asarray(d[key], float) for key in ("A", "B", "C", "Dss"))
+        n = A.shape[0]
+        mis = 0.0
+        for i in range(k):
+            Mi = Dss + (C @ np.linalg.solve(1j * omega[i] * np.eye(n) - A, B) if n else 0)
+            mis = max(mis, np.abs(Mi - Ms[i]).max() / max(np.abs(Ms[i]).max(), 1e-300))
+        out["M_mismatch"] = float(mis)
+        if mis > 1e-8:
+            fails.append(f"stored M differs from C (j w I - A)^-1 B + D (relative {mis:.3g})")
+    out["failures"] = fails
+    out["ok"] = not fails
+    return out
+
+
+def check_certificate_file(path, *, tol: float | None = None) -> dict:
+    """Check a certificate file written by :func:`write_certificate` with numpy alone.
+
+    At every stored frequency: ``D`` positive definite and in the commutant,
+    ``G`` Hermitian on the real blocks and zero elsewhere, and the largest
+    eigenvalue of ``M^H D_L M + j(G M - M^H G^H) - upper^2 D_R`` at most ``tol``
+    (default: the file's ``cert_tol``) relative to its scale; at
+    ``omega_lower``: ``Delta_lower`` in the structure (real on real blocks),
+    ``det(I - M Delta_lower) = 0`` to rounding and ``sigma_max(Delta_lower) =
+    1 / lower``; ``M = C (j w I - A)^-1 B + Dss`` when the system is stored.
+    The checking code (``_certificate_report``) uses only numpy.
+
+    Returns
+    -------
+    dict
+        The report (``max_margin``, ``min_eig_D``, ``delta_sigma_min``, ...).
+
+    Raises
+    ------
+    VerificationError
+        Listing every failed check.
+    """
+    d = read_certificate(path)
+    tol = float(d.get("cert_tol", _DEFAULT.cert_tol)) if tol is None else float(tol)
+    rep = _certificate_report(d, tol)
+    if not rep["ok"]:
+        raise VerificationError(f"check_certificate_file({path}): " + "; ".join(rep["failures"]))
+    return rep
+
+
+def mixed_robust_stability_performance(N, omega, uncertainty: BlockStructure, n_perf_w: int, n_perf_z: int, *,
+                                       options: MixedMuOptions | None = None):
+    """Mixed-mu robust stability and robust performance of a closed loop in one call.
+
+    ``N`` has inputs ``[w_Delta, w_perf]`` and outputs ``[z_Delta, z_perf]``
+    (``uncertainty.n_w`` / ``uncertainty.n_z`` uncertainty channels first).
+    RS: mixed mu of ``N11`` for ``uncertainty``; RP: mixed mu of ``N`` for
+    ``uncertainty`` plus a full complex ``n_perf_w x n_perf_z`` performance
+    block (main loop theorem; the performance block is complex whatever the
+    uncertainty).
+
+    Returns
+    -------
+    (MixedMuFrequencyResponse, MixedMuFrequencyResponse)
+        Robust stability, robust performance.
+    """
+    N = control.ss(N)
+    rp_blocks = uncertainty.with_performance_block(n_perf_w, n_perf_z)
+    _check_system(N, rp_blocks, "N")
+    N11 = control.ss(N.A, N.B[:, :uncertainty.n_w], N.C[:uncertainty.n_z], N.D[:uncertainty.n_z, :uncertainty.n_w])
+    rs = mixed_mu_frequency_response(N11, omega, uncertainty, options=options)
+    rp = mixed_mu_frequency_response(N, omega, rp_blocks, options=options)
+    return rs, rp
