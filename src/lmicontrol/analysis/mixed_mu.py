@@ -64,6 +64,7 @@ D-G-K step), ``write_certificate``/``read_certificate``/``check_certificate_file
 """
 from __future__ import annotations
 
+import itertools
 import warnings
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -110,6 +111,10 @@ class MixedMuOptions:
         Cap on the SDP solves per matrix.
     n_random : int
         Seeded random starts of the lower bound (besides the structured starts).
+    n_vertex : int
+        Lower-bound starts with the real scalars at the vertices ``+-1`` and the
+        complex blocks of the complex power iteration: all ``2^m_r`` sign
+        patterns if at most ``n_vertex``, else ``n_vertex`` seeded random ones.
     seed : int
         Seed of those starts.
     lower_iter : int
@@ -124,6 +129,7 @@ class MixedMuOptions:
     cert_tol: float = 1e-9
     max_solves: int = 40
     n_random: int = 4
+    n_vertex: int = 8
     seed: int = 0
     lower_iter: int = 200
     solver: str = "CLARABEL"
@@ -135,8 +141,9 @@ class MixedMuOptions:
             raise ConfigError(f"MixedMuOptions: cap must be > 1, got {self.cap}")
         if not (0 < self.cert_tol < 1e-3):
             raise ConfigError(f"MixedMuOptions: cert_tol must be in (0, 1e-3), got {self.cert_tol}")
-        if self.max_solves < 1 or self.n_random < 0 or self.lower_iter < 1:
-            raise ConfigError("MixedMuOptions: max_solves and lower_iter must be >= 1, n_random >= 0")
+        if self.max_solves < 1 or self.n_random < 0 or self.n_vertex < 0 or self.lower_iter < 1:
+            raise ConfigError("MixedMuOptions: max_solves and lower_iter must be >= 1, n_random and "
+                              "n_vertex >= 0")
         if self.method not in ("dinkelbach", "bisection"):
             raise ConfigError(f"MixedMuOptions: method must be 'dinkelbach' or 'bisection', got {self.method!r}")
         if self.solver not in ("CLARABEL", "SCS"):
@@ -483,21 +490,27 @@ def _solve_sdp(prob: cp.Problem, solver: str) -> bool:
 
     Clarabel with the faer linear solver on one thread (the project's setting
     for small dense SDPs), QDLDL if this Clarabel build lacks faer; SCS as asked.
-    The status is not trusted: callers certify the point in numpy.
+    ``accept_unknown``: Clarabel's last iterate is returned when it stops on
+    insufficient progress (it often is a good scaling; it is certified anyway).
+    ``warm_start=False``: cvxpy would otherwise re-use the cached Clarabel solver
+    through its data-update path, whose result depends on the previous problem
+    (measured: 1e-9 relative differences that change the lower-bound starts), so
+    results would depend on the call history.  The status is not trusted:
+    callers certify the point in numpy.
     """
     opts = {"CLARABEL": dict(tol_gap_abs=1e-9, tol_gap_rel=1e-9, tol_feas=1e-9, max_iter=100,
-                             direct_solve_method="faer", max_threads=1),
+                             direct_solve_method="faer", max_threads=1, accept_unknown=True),
             "SCS": dict(eps=1e-8, max_iters=20000)}[solver]
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         try:
             try:
-                prob.solve(solver=solver, **opts)
+                prob.solve(solver=solver, warm_start=False, **opts)
             except Exception as exc:  # clarabel raises a bare Exception for unknown settings
                 if "direct_solve_method" not in str(exc):
                     raise
                 opts.pop("direct_solve_method"); opts.pop("max_threads")
-                prob.solve(solver=solver, **opts)
+                prob.solve(solver=solver, warm_start=False, **opts)
         except cp.error.SolverError:
             return False
     return prob.status in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE, cp.INFEASIBLE, cp.INFEASIBLE_INACCURATE,
@@ -582,65 +595,74 @@ class _QParams:
     eigenvalue of ``M Q``.
 
     Real scalar block: ``q`` in ``[-1, 1]`` (``Q_i = q I``).  Complex scalar (a
-    repeated complex block or a 1x1 full block): ``(a, b)`` with ``a^2 + b^2 <= 1``
-    (``Q_i = (a + j b) I``).  Full block: ``u`` (``n_w``) and ``v`` (``n_z``)
-    complex with ``|u|, |v| <= 1``, ``Q_i = u v^H``.  Each parameter enters
-    ``Q`` linearly (multilinearly for ``u v^H``).
+    repeated complex block or a 1x1 full block): a phase ``theta``
+    (``Q_i = e^{j theta} I``).  Full block: ``U`` (``n_w``) and ``V`` (``n_z``)
+    complex, ``Q_i = u v^H`` with ``u = U / |U|``, ``v = V / |V|``.  The
+    complex blocks are kept at unit norm: the maximum of a real eigenvalue is
+    attained there (Young & Doyle 1990), and inside the ball a local
+    maximization drifts to the trivial real eigenvalue 0 of a vanishing block.
     """
 
     def __init__(self, bs):
         self.bs = bs
-        self.layout = []                     # (kind, block index, offset, sizes)
+        self.layout = []                     # (kind, block index, offset, size)
         n = 0
         for i, b in enumerate(bs.blocks):
             if b.real:
                 self.layout.append(("real", i, n, 1)); n += 1
             elif b.kind == "repeated" or (b.n_w == 1 and b.n_z == 1):
-                self.layout.append(("complex", i, n, 2)); n += 2
+                self.layout.append(("complex", i, n, 1)); n += 1
             else:
                 self.layout.append(("full", i, n, 2 * (b.n_w + b.n_z))); n += 2 * (b.n_w + b.n_z)
         self.n = n
-        lo = -np.ones(n); hi = np.ones(n)
+        lo, hi = np.full(n, -np.inf), np.full(n, np.inf)
+        for kind, i, o, _ in self.layout:
+            if kind == "real":
+                lo[o], hi[o] = -1.0, 1.0
+        self.lo, self.hi = lo, hi
         self.bounds = sopt.Bounds(lo, hi)
+        self.slices = [(bs.w_slice(i), bs.z_slice(i)) for i in range(len(bs))]
 
-    def _uv(self, p, i, o):
+    def _UV(self, p, i, o):
         b = self.bs.blocks[i]
         nw, nz = b.n_w, b.n_z
-        u = p[o:o + nw] + 1j * p[o + nw:o + 2 * nw]
-        v = p[o + 2 * nw:o + 2 * nw + nz] + 1j * p[o + 2 * nw + nz:o + 2 * (nw + nz)]
-        return u, v
+        U = p[o:o + nw] + 1j * p[o + nw:o + 2 * nw]
+        V = p[o + 2 * nw:o + 2 * nw + nz] + 1j * p[o + 2 * nw + nz:o + 2 * (nw + nz)]
+        return U, V
 
     def Q(self, p):
         bs = self.bs
         Q = np.zeros((bs.n_w, bs.n_z), complex)
         for kind, i, o, _ in self.layout:
-            b, ws, zs = bs.blocks[i], bs.w_slice(i), bs.z_slice(i)
+            ws, zs = self.slices[i]
+            n = bs.blocks[i].n_w
             if kind == "real":
-                Q[ws, zs] = p[o] * np.eye(b.n_w)
+                Q[ws, zs] = p[o] * np.eye(n)
             elif kind == "complex":
-                Q[ws, zs] = (p[o] + 1j * p[o + 1]) * np.eye(b.n_w)
+                Q[ws, zs] = np.exp(1j * p[o]) * np.eye(n)
             else:
-                u, v = self._uv(p, i, o)
-                Q[ws, zs] = np.outer(u, v.conj())
+                U, V = self._UV(p, i, o)
+                nu, nv = np.linalg.norm(U), np.linalg.norm(V)
+                if nu > 0 and nv > 0:
+                    Q[ws, zs] = np.outer(U / nu, V.conj() / nv)
         return Q
 
     def params(self, Q):
-        """Parameters of an admissible ``Q`` (real blocks: real part; full blocks: top singular pair)."""
+        """Parameters of an admissible ``Q`` (real blocks: real part; complex scalars: phase;
+        full blocks: top singular pair)."""
         bs = self.bs
         p = np.zeros(self.n)
         for kind, i, o, _ in self.layout:
-            b, ws, zs = bs.blocks[i], bs.w_slice(i), bs.z_slice(i)
+            b = bs.blocks[i]
+            ws, zs = self.slices[i]
             blk = np.asarray(Q[ws, zs], complex)
             if kind == "real":
                 p[o] = np.clip(np.real(np.trace(blk)) / b.n_w, -1, 1)
             elif kind == "complex":
-                c = np.trace(blk) / b.n_w
-                c = c / max(1.0, abs(c))
-                p[o], p[o + 1] = c.real, c.imag
+                p[o] = np.angle(np.trace(blk)) if abs(np.trace(blk)) > 0 else 0.0
             else:
                 U, s, Vh = np.linalg.svd(blk)
-                sig = min(float(s[0]), 1.0)
-                u = U[:, 0] * np.sqrt(sig); v = Vh[0].conj() * np.sqrt(sig)
+                u, v = U[:, 0], Vh[0].conj()
                 nw, nz = b.n_w, b.n_z
                 p[o:o + nw], p[o + nw:o + 2 * nw] = u.real, u.imag
                 p[o + 2 * nw:o + 2 * nw + nz], p[o + 2 * nw + nz:o + 2 * (nw + nz)] = v.real, v.imag
@@ -650,79 +672,58 @@ class _QParams:
         """Parameters of ``-Q``."""
         q = p.copy()
         for kind, i, o, size in self.layout:
-            if kind == "full":
-                nw = self.bs.blocks[i].n_w
-                q[o:o + 2 * nw] *= -1          # u -> -u
+            if kind == "real":
+                q[o] = -q[o]
+            elif kind == "complex":
+                q[o] = q[o] + np.pi
             else:
-                q[o:o + size] *= -1
+                nw = self.bs.blocks[i].n_w
+                q[o:o + 2 * nw] *= -1          # U -> -U
         return q
+
+    def random(self, rng):
+        """Seeded random admissible parameters (real scalars uniform, phases uniform, Gaussian U, V)."""
+        p = rng.standard_normal(self.n)
+        for kind, i, o, _ in self.layout:
+            if kind == "real":
+                p[o] = rng.uniform(-1, 1)
+            elif kind == "complex":
+                p[o] = rng.uniform(-np.pi, np.pi)
+        return p
 
     def dlambda(self, p, yhat, x, c):
         """Complex ``d lambda / d p`` for ``lambda`` with right vector ``x`` (``M Q x = lambda x``),
-        ``yhat = M^H y`` (``y`` the left vector) and ``c = y^H x``."""
+        ``yhat = M^H y`` (``y`` the left vector) and ``c = y^H x``:
+        ``d lambda = y^H M dQ x / c``."""
         bs = self.bs
         out = np.zeros(self.n, complex)
         for kind, i, o, _ in self.layout:
-            ws, zs = bs.w_slice(i), bs.z_slice(i)
+            ws, zs = self.slices[i]
             yi, xi = yhat[ws], x[zs]
             if kind == "real":
                 out[o] = np.vdot(yi, xi) / c
             elif kind == "complex":
-                s = np.vdot(yi, xi) / c
-                out[o], out[o + 1] = s, 1j * s
+                out[o] = 1j * np.exp(1j * p[o]) * np.vdot(yi, xi) / c
             else:
                 b = bs.blocks[i]
                 nw, nz = b.n_w, b.n_z
-                u, v = self._uv(p, i, o)
-                vx = np.vdot(v, xi)                # v^H x_i
-                yu = np.vdot(yi, u)                # yhat_i^H u
-                du = yi.conj() * vx / c            # d lambda / d Re u_k
-                out[o:o + nw], out[o + nw:o + 2 * nw] = du, 1j * du
-                dv = yu * xi / c                   # d lambda / d Re v_k (v enters conjugated)
-                out[o + 2 * nw:o + 2 * nw + nz], out[o + 2 * nw + nz:o + 2 * (nw + nz)] = dv, -1j * dv
+                U, V = self._UV(p, i, o)
+                ru, rv = np.linalg.norm(U), np.linalg.norm(V)
+                if ru == 0 or rv == 0:
+                    continue
+                u, v = U / ru, V / rv
+                gu = yi.conj() * np.vdot(v, xi) / c        # d lambda = gu^T du
+                hv = np.vdot(yi, u) * xi / c               # d lambda = hv^T d conj(v)
+                su, sv = gu @ u, hv @ v.conj()
+                out[o:o + nw] = (gu - su * u.real) / ru
+                out[o + nw:o + 2 * nw] = (1j * gu - su * u.imag) / ru
+                out[o + 2 * nw:o + 2 * nw + nz] = (hv - sv * v.real) / rv
+                out[o + 2 * nw + nz:o + 2 * (nw + nz)] = (-1j * hv - sv * v.imag) / rv
         return out
 
-    def norm_constraints(self):
-        """SLSQP inequality constraints ``1 - a^2 - b^2 >= 0``, ``1 - |u|^2 >= 0``, ``1 - |v|^2 >= 0``."""
-        groups = []
-        for kind, i, o, size in self.layout:
-            if kind == "complex":
-                groups.append(np.arange(o, o + 2))
-            elif kind == "full":
-                b = self.bs.blocks[i]
-                nw, nz = b.n_w, b.n_z
-                groups.append(np.r_[o:o + nw, o + nw:o + 2 * nw])
-                groups.append(np.r_[o + 2 * nw:o + 2 * nw + nz, o + 2 * nw + nz:o + 2 * (nw + nz)])
-        if not groups:
-            return []
-        n = self.n
-
-        def fun(p):
-            return np.array([1.0 - np.sum(p[g] ** 2) for g in groups])
-
-        def jac(p):
-            J = np.zeros((len(groups), n))
-            for k, g in enumerate(groups):
-                J[k, g] = -2 * p[g]
-            return J
-        return [dict(type="ineq", fun=fun, jac=jac)]
-
     def project(self, p):
-        """Nearest admissible parameters (clip the boxes, shrink the norm groups to <= 1)."""
-        q = np.clip(p, -1, 1)
-        for kind, i, o, size in self.layout:
-            if kind == "complex":
-                r = np.hypot(q[o], q[o + 1])
-                if r > 1:
-                    q[o:o + 2] /= r
-            elif kind == "full":
-                b = self.bs.blocks[i]
-                nw, nz = b.n_w, b.n_z
-                for g in (np.r_[o:o + 2 * nw], np.r_[o + 2 * nw:o + 2 * (nw + nz)]):
-                    r = np.linalg.norm(q[g])
-                    if r > 1:
-                        q[g] /= r
-        return q
+        """Admissible parameters: real scalars clipped to ``[-1, 1]``."""
+        return np.clip(p, self.lo, self.hi)
 
 
 class _EigenTracker:
@@ -736,14 +737,17 @@ class _EigenTracker:
         key = p.tobytes()
         if key != self._key:
             A = self.M @ self.qp.Q(p)
-            lam, VL, VR = sla.eig(A, left=True, right=True)
+            lam, VR = np.linalg.eig(A)
             k = int(np.argmin(np.abs(lam - self.ref)))
-            x, y = VR[:, k], VL[:, k]
-            c = np.vdot(y, x)
-            if abs(c) < 1e-14 * np.linalg.norm(x) * np.linalg.norm(y):      # defective: no derivative
-                grad = np.zeros(self.qp.n, complex)
-            else:
-                grad = self.qp.dlambda(p, self.M.conj().T @ y, x, c)
+            x = VR[:, k]
+            grad = np.zeros(self.qp.n, complex)
+            try:
+                # left eigenvector y^H = row k of VR^-1 (then y^H x = 1); no derivative if defective
+                Yh = np.linalg.inv(VR)
+                if np.linalg.norm(Yh[k]) * np.linalg.norm(x) < 1e10:
+                    grad = self.qp.dlambda(p, self.M.conj().T @ Yh[k].conj(), x, 1.0)
+            except np.linalg.LinAlgError:
+                pass
             self._key, self._val = key, (lam[k], grad)
         return self._val
 
@@ -798,8 +802,7 @@ def _local_lower(M, qp, p0, opts):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         res = sopt.minimize(tr.f, p0, jac=True, method="SLSQP", bounds=qp.bounds,
-                            constraints=[dict(type="eq", fun=lambda p: tr.h(p)[0], jac=lambda p: tr.h(p)[1])]
-                            + qp.norm_constraints(),
+                            constraints=[dict(type="eq", fun=lambda p: tr.h(p)[0], jac=lambda p: tr.h(p)[1])],
                             callback=cb, options=dict(maxiter=opts.lower_iter, ftol=1e-12))
     cands = [(qp.project(res.x), tr.eval(res.x)[0] if res.x is not None else lam0), (p0, lam0)]
     best = (0.0, None)
@@ -869,7 +872,8 @@ def mixed_mu_lower_bound(M, blocks: BlockStructure, *, options: MixedMuOptions |
     starts : sequence of ndarray
         Initial ``Q`` (``n_w x n_z``, in the structure, e.g. the neighbouring
         frequency's perturbation), tried first; then the complex power-iteration
-        start (if ``power_start``) and ``options.n_random`` seeded random starts.
+        start (if ``power_start``), the ``options.n_vertex`` vertex variants of
+        each of these, and ``options.n_random`` seeded random starts.
     target : float, optional
         A known upper bound: remaining starts are skipped once the lower bound
         is within ``1e-6`` (relative) of it.
@@ -891,15 +895,26 @@ def mixed_mu_lower_bound(M, blocks: BlockStructure, *, options: MixedMuOptions |
     M = bs.check_matrix(M)
     qp = _QParams(bs)
     rng = np.random.default_rng(opts.seed)
-    cand = [np.asarray(S, complex) for S in starts]
+    todo = [qp.params(_unit(bs, np.asarray(S, complex))) for S in starts]
     if power_start:   # complex power iteration (real blocks treated as complex), projected on the reals
         _, Dc, _ = mu_lower_bound(M, bs, n_random=1, seed=opts.seed, max_iter=100)
         if Dc is not None:
-            cand.append(Dc)
+            todo.append(qp.params(_unit(bs, Dc)))
+    # the complex blocks of the structured starts with the real scalars at vertices (worst cases often
+    # sit there)
+    ridx = [o for kind, i, o, _ in qp.layout if kind == "real"]
+    if ridx and opts.n_vertex:
+        if 2 ** len(ridx) <= opts.n_vertex:
+            signs = list(itertools.product((1.0, -1.0), repeat=len(ridx)))
+        else:
+            signs = [rng.choice((1.0, -1.0), len(ridx)) for _ in range(opts.n_vertex)]
+        for p0 in list(todo[::-1]):
+            for sg in signs:
+                p = p0.copy(); p[ridx] = sg
+                todo.append(p)
+    todo += [qp.random(rng) for _ in range(opts.n_random)]
     best = (0.0, None)
     tried = 0
-    todo = [qp.params(_unit(bs, S)) for S in cand]
-    todo += [qp.project(rng.uniform(-1, 1, qp.n)) for _ in range(opts.n_random)]
     for p0 in todo:
         if target is not None and best[0] >= target * (1 - 1e-6):
             break
@@ -1019,11 +1034,14 @@ def _improve_upper(M, bs, opts, lower, best, start):
             if cert is not None and cert.beta < best.beta:
                 best, info["start"] = cert, "lmi"
             if best.beta - lo <= opts.rtol * best.beta or best.beta <= 1e-14 * np.linalg.norm(M, 2):
-                break
+                return best, info
             if not gained and beta >= best.beta * (1 - 1e-12):
-                break
+                if cert is not None:
+                    return best, info
+                break                     # the solver failed at the current bound: bisect instead
             beta = best.beta
-        return best, info
+        info["method"] = "bisection (Dinkelbach step failed)"
+    hi = best.beta
     first = True
     while hi - lo > opts.rtol * hi and info["lmi_solves"] < opts.max_solves:
         if first and lo > 0.5 * hi:
@@ -1102,8 +1120,8 @@ def mixed_mu_bounds(M, blocks: BlockStructure, *, options: MixedMuOptions | None
        complex power iteration;
     3. the D-G LMI iteration (``options.method``) down to the lower bound;
     4. if a gap above ``options.rtol`` remains, more lower-bound starts: the
-       final certificate's near-null vector and ``options.n_random`` seeded
-       random points.
+       final certificate's near-null vector, the vertex variants of the power
+       iteration and ``options.n_random`` seeded random points.
 
     Parameters
     ----------
@@ -1132,16 +1150,16 @@ def mixed_mu_bounds(M, blocks: BlockStructure, *, options: MixedMuOptions | None
     #    the complex power iteration
     starts = [warm.perturbation] if warm is not None and warm.perturbation is not None else []
     starts.append(_null_vector_start(M, bs, cert0))
-    lower, Delta, linfo = mixed_mu_lower_bound(M, bs, options=replace(opts, n_random=0), starts=starts,
-                                               target=cert0.beta)
+    lower, Delta, linfo = mixed_mu_lower_bound(M, bs, options=replace(opts, n_random=0, n_vertex=0),
+                                               starts=starts, target=cert0.beta)
     info = {"lower_starts": linfo["starts"]}
     # 2. D-G LMI iteration
     cert, uinfo = _improve_upper(M, bs, opts, lower, cert0, start)
     info.update(uinfo)
-    # 3. a gap remains: random starts and the final certificate's near-null vector
+    # 3. a gap remains: the final certificate's near-null vector, vertex and random starts
     if cert.beta - lower > opts.rtol * cert.beta:
         l2, D2, i2 = mixed_mu_lower_bound(M, bs, options=opts, starts=[_null_vector_start(M, bs, cert)],
-                                          target=cert.beta, power_start=False)
+                                          target=cert.beta)
         info["lower_starts"] += i2["starts"]
         if l2 > lower:
             lower, Delta = l2, D2
