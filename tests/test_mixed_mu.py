@@ -393,3 +393,17 @@ def test_upper_and_lower_bound_functions_and_bisection_agree():
         assert c.beta >= low * (1 - 1e-9)
     assert c1.beta == pytest.approx(c0.beta, rel=2e-4) and c2.beta == pytest.approx(c0.beta, rel=2e-4)
     assert i1["lmi_solves"] < i2["lmi_solves"]
+
+
+def test_diagonal_scalings_are_a_valid_more_conservative_bound():
+    rng = np.random.default_rng(13)
+    bs = MIXED[0]
+    M = cmat(rng, 6, 6)
+    full = mixed_mu_bounds(M, bs)
+    diag = mixed_mu_bounds(M, bs, options=MixedMuOptions(scalings="diagonal"))
+    certified(M, bs, diag)
+    c = diag.certificate
+    for X in (c.D_left, c.D_right, c.G):
+        assert np.allclose(X, np.diag(np.diag(X)), atol=0) and np.allclose(np.diag(X).imag, 0)
+    assert diag.upper >= full.upper * (1 - 1e-6)
+    assert diag.upper > full.upper * (1 + 1e-3)          # a Hermitian D_i, G_i does better here

@@ -22,15 +22,22 @@ scalar, real or complex) and ``G`` Hermitian, nonzero only on the real blocks
 ``D_L`` (``n_z x n_z``) and ``D_R`` (``n_w x n_w``) are the same block scalings
 acting on the two sides of ``M``, ``G`` is ``n_w x n_z`` (block diagonal on the
 square real blocks); for a square structure ``D_L = D_R = D``.  For fixed
-``beta`` the inequality is an LMI in ``(D, G)``: ``beta`` is bisected with
-cvxpy/Clarabel on the real form ``[[Re, -Im], [Im, Re]]`` of the Hermitian LMI.
-Every solver point is *certified* in numpy: for the returned ``(D, G)`` the
-smallest valid ``beta`` is the largest generalized eigenvalue of the pencil
-``(M^H D_L M + j(G M - M^H G^H), D_R)``, so the reported bound is evaluated,
-not trusted; it is accepted only after the eigenvalues of the matrix above
-are checked to be ``<= tol`` relative to its scale and ``D_R > 0``.  The
-bracket top is the complex D-scaling bound of :func:`mu.mu_upper_bound` (a
-valid certificate with ``G = 0``) or the previous frequency's certificate.
+``beta`` the inequality is an LMI in ``(D, G)``, so the smallest ``beta`` is a
+generalized eigenvalue problem (GEVP).  It is solved with cvxpy/Clarabel on
+the real form ``[[Re, -Im], [Im, Re]]`` of the Hermitian LMI (cvxpy's complex
+support measured as fast, ``benchmarks/mixed_mu_results.md``) by the
+normalized Dinkelbach iteration of Crouzeix, Ferland & Schaible (1986):
+``beta_{k+1}`` is the bound of the minimizer of ``t`` subject to
+``A(X) - beta_k^2 D_R(X) <= t D_R(X_k)``, superlinearly convergent (3-5 LMI
+solves from the complex bound); bisection on ``beta`` is the fallback
+(``MixedMuOptions.method``).  Every solver point is *certified* in numpy:
+for the returned ``(D, G)`` the smallest valid ``beta`` is the largest
+generalized eigenvalue of the pencil ``(M^H D_L M + j(G M - M^H G^H), D_R)``,
+so the reported bound is evaluated, not trusted; it is accepted only after
+the eigenvalues of the matrix above are checked to be ``<= tol`` relative to
+its scale and ``D_R > 0`` (``beta`` is raised slightly until they are).  The
+start is the complex D-scaling bound of :func:`mu.mu_upper_bound` (a valid
+certificate with ``G = 0``) or the previous frequency's certificate.
 
 Lower bound (Young & Doyle 1990)
 --------------------------------
@@ -41,26 +48,32 @@ Lower bound (Young & Doyle 1990)
 lower bound, certified by ``det(I - M Delta) = 0``.  The maximization is a
 local one (the power iterations of Young & Doyle are known to stall on real
 blocks): SLSQP over the block parameters (real scalars in ``[-1, 1]``,
-complex scalars in the unit disc, full blocks as rank-one ``u v^H`` with
-``|u|, |v| <= 1``; rank one is enough, Packard & Doyle 1993), maximizing
-``Re lambda`` subject to ``Im lambda = 0`` with the analytic eigenvalue
-derivative ``d lambda = y^H M dQ x / (y^H x)``.  Starts: the complex power
-iteration of :func:`mu.mu_lower_bound` projected on the real blocks, the
-near-null vector of the upper-bound certificate, the neighbouring frequency's
-perturbation and seeded random points.  The final ``Im lambda`` is driven to
-rounding level by minimum-norm Newton steps, ``Delta = Q / Re lambda`` is
-checked (``sigma_min(I - M Delta)`` at rounding level, real blocks real) and
-``lower = 1 / sigma_max(Delta)``.
+complex scalars ``e^{j theta}``, full blocks as rank-one ``u v^H`` with unit
+``u, v``; unit norm and rank one are enough, Young & Doyle 1990, Packard &
+Doyle 1993), maximizing ``Re lambda`` subject to ``Im lambda = 0`` with the
+analytic eigenvalue derivative ``d lambda = y^H M dQ x / (y^H x)``.
+Starts: the neighbouring frequency's perturbation, the near-null vector of
+the upper-bound certificate, the complex power iteration of
+:func:`mu.mu_lower_bound` projected on the real blocks, the same with the
+real scalars at the vertices ``+-1``, and seeded random points (the last two
+only while a gap to the upper bound remains).  The final ``Im lambda`` is
+driven to rounding level by minimum-norm Newton steps, ``Delta = Q / Re
+lambda`` is checked (``sigma_min(I - M Delta)`` at rounding level, real
+blocks real) and ``lower = 1 / sigma_max(Delta)``.
 
 Public API
 ----------
 ``MixedMuOptions``, ``mixed_mu_bounds`` -> ``MixedMuBounds`` (constant
-matrix), ``mixed_mu_upper_bound``, ``mixed_mu_lower_bound``,
+matrix), ``mixed_mu_upper_bound`` -> ``DGCertificate``, ``mixed_mu_lower_bound``,
 ``mixed_mu_frequency_response`` -> ``MixedMuFrequencyResponse``,
+``mixed_robust_stability_performance`` (RS and RP sweeps in one call),
 ``dg_certificate_margin``/``check_dg_certificate`` (the LMI in numpy),
 ``check_perturbation``, ``dg_scaled_matrix`` (the D-G scaled matrix of a
-D-G-K step), ``write_certificate``/``read_certificate``/``check_certificate_file``
+D-G-K step), ``structure_to_array``/``structure_from_array`` (``mussv`` block
+arrays), ``write_certificate``/``read_certificate``/``check_certificate_file``
 (plain ``.npz`` that can be checked without this package).
+
+Every cvxpy solve goes through ``_solve_sdp`` (one place to swap the solver layer).
 """
 from __future__ import annotations
 
@@ -101,6 +114,11 @@ class MixedMuOptions:
     method : {"dinkelbach", "bisection"}
         GEVP method of the upper bound (see ``_improve_upper``; Dinkelbach needs
         3-5 LMI solves where bisection needs 10-15).
+    scalings : {"full", "diagonal"}
+        Scaling set of a repeated block: a full Hermitian ``D_i`` and ``G_i``
+        (the FTD91 set), or real diagonal ones (a subset: a valid, more
+        conservative bound whose scalings are scalar functions of frequency,
+        as a D-G-K fit needs).
     cap : float
         Bound on the condition of the scalings in the LMI: ``I <= D_i <= cap I``
         and ``|G| <= cap`` entrywise.
@@ -125,6 +143,7 @@ class MixedMuOptions:
 
     rtol: float = 1e-4
     method: str = "dinkelbach"
+    scalings: str = "full"
     cap: float = 1e6
     cert_tol: float = 1e-9
     max_solves: int = 40
@@ -144,6 +163,8 @@ class MixedMuOptions:
         if self.max_solves < 1 or self.n_random < 0 or self.n_vertex < 0 or self.lower_iter < 1:
             raise ConfigError("MixedMuOptions: max_solves and lower_iter must be >= 1, n_random and "
                               "n_vertex >= 0")
+        if self.scalings not in ("full", "diagonal"):
+            raise ConfigError(f"MixedMuOptions: scalings must be 'full' or 'diagonal', got {self.scalings!r}")
         if self.method not in ("dinkelbach", "bisection"):
             raise ConfigError(f"MixedMuOptions: method must be 'dinkelbach' or 'bisection', got {self.method!r}")
         if self.solver not in ("CLARABEL", "SCS"):
@@ -207,23 +228,30 @@ class _Scalings:
     """Real parametrization of the D and G scalings of a structure.
 
     ``D``: per block one coefficient (full block, ``d_i I``) or ``r^2``
-    (Hermitian ``D_i`` of a repeated scalar); ``G``: ``r^2`` per real block.
-    ``coefficients -> (D_L, D_R, G)`` is linear.
+    (Hermitian ``D_i`` of a repeated scalar; ``r`` real diagonal entries if
+    ``diagonal``); ``G``: ``r^2`` (``r``) per real block.  ``coefficients ->
+    (D_L, D_R, G)`` is linear.
     """
 
-    def __init__(self, bs: BlockStructure):
+    def __init__(self, bs: BlockStructure, diagonal: bool = False):
         self.bs = bs
+        self.diagonal = diagonal
         self.d_terms, self.g_terms = [], []          # (block index, Hermitian r x r or None)
         for i, b in enumerate(bs.blocks):
             if b.kind == "full":
                 self.d_terms.append((i, None))
             else:
-                for H in _hermitian_basis(b.n_w):
+                for H in self.block_basis(b.n_w):
                     self.d_terms.append((i, H))
                 if b.real:
-                    for H in _hermitian_basis(b.n_w):
+                    for H in self.block_basis(b.n_w):
                         self.g_terms.append((i, H))
         self.real_blocks = [i for i, b in enumerate(bs.blocks) if b.real]
+
+    def block_basis(self, r):
+        """Basis of one repeated block's ``D_i`` (or ``G_i``): Hermitian, or diagonal (first ``r`` elements)."""
+        basis = _hermitian_basis(r)
+        return basis[:r] if self.diagonal else basis
 
     def matrices(self, y, g):
         bs = self.bs
@@ -527,9 +555,9 @@ class _DGLmi:
     (within the cap); the trace normalization keeps the solution of order one.
     """
 
-    def __init__(self, bs, cap):
+    def __init__(self, bs, cap, diagonal=False):
         self.bs = bs
-        self.sc = _Scalings(bs)
+        self.sc = _Scalings(bs, diagonal)
         nd, ng = len(self.sc.d_terms), len(self.sc.g_terms)
         n2 = 2 * bs.n_w
         self.n2 = n2
@@ -551,9 +579,14 @@ class _DGLmi:
                 cons += [self.y[k] >= 1.0 / cap]
                 trace = trace + b.n_w * self.y[k]
                 k += 1
+            elif diagonal:
+                r = b.n_w
+                cons += [self.y[k:k + r] >= 1.0 / cap]
+                trace = trace + cp.sum(self.y[k:k + r])
+                k += r
             else:
                 r = b.n_w
-                basis = _hermitian_basis(r)
+                basis = self.sc.block_basis(r)
                 Bm = np.array([_realify(H) for H in basis]).reshape(len(basis), -1)
                 Di = cp.reshape(self.y[k:k + len(basis)] @ Bm, (2 * r, 2 * r), order="C")
                 Di = 0.5 * (Di + Di.T)
@@ -929,13 +962,14 @@ def mixed_mu_lower_bound(M, blocks: BlockStructure, *, options: MixedMuOptions |
 _LMI_CACHE: dict = {}
 
 
-def _lmi_for(bs, cap):
-    """The compiled D-G LMI of a structure (one per structure and cap, reused across frequencies)."""
-    key = (structure_to_array(bs).tobytes(), float(cap))
+def _lmi_for(bs, cap, diagonal):
+    """The compiled D-G LMI of a structure (one per structure, cap and scaling set, reused across
+    frequencies)."""
+    key = (structure_to_array(bs).tobytes(), float(cap), bool(diagonal))
     if key not in _LMI_CACHE:
         if len(_LMI_CACHE) > 16:
             _LMI_CACHE.clear()
-        _LMI_CACHE[key] = _DGLmi(bs, cap)
+        _LMI_CACHE[key] = _DGLmi(bs, cap, diagonal)
     return _LMI_CACHE[key]
 
 
@@ -950,11 +984,12 @@ def mixed_mu_upper_bound(M, blocks: BlockStructure, *, options: MixedMuOptions |
                          lower: float = 0.0, warm: DGCertificate | None = None):
     """D-G upper bound of the mixed mu (Fan, Tits & Doyle 1991), certified in numpy.
 
-    Bisection on ``beta`` between ``lower`` and the best start certificate
-    (the complex D-scaling bound and ``warm``); at each ``beta`` the LMI
-    ``M^H D_L M + j(G M - M^H G^H) - beta^2 D_R <= t I`` is minimized over
-    ``(D, G, t)`` and the returned scalings are certified by
-    ``_certify`` (pencil eigenvalue, then :func:`dg_certificate_margin`).
+    The GEVP of the FTD91 LMI ``M^H D_L M + j(G M - M^H G^H) - beta^2 D_R <= 0``
+    solved by ``options.method`` (normalized Dinkelbach iteration, or
+    bisection on ``beta`` between ``lower`` and the start), started from the
+    best of the complex D-scaling bound and ``warm``; every candidate
+    ``(D, G)`` is certified in numpy (pencil eigenvalue, then
+    :func:`dg_certificate_margin`) before it can become the bound.
 
     Parameters
     ----------
@@ -963,7 +998,8 @@ def mixed_mu_upper_bound(M, blocks: BlockStructure, *, options: MixedMuOptions |
     blocks : BlockStructure
     options : MixedMuOptions, optional
     lower : float
-        A known lower bound of mu (bisection floor).
+        A known lower bound of mu (stopping test, bisection floor, and the
+        first Dinkelbach trial ``lower (1 + rtol / 2)``).
     warm : DGCertificate, optional
         Scalings of a neighbouring problem (re-certified for this ``M``).
 
@@ -1018,7 +1054,7 @@ def _improve_upper(M, bs, opts, lower, best, start):
     lo, hi = max(float(lower), 0.0), best.beta
     if hi <= 1e-14 * np.linalg.norm(M, 2) or hi - lo <= opts.rtol * hi:
         return best, info
-    lmi = _lmi_for(bs, opts.cap)
+    lmi = _lmi_for(bs, opts.cap, opts.scalings == "diagonal")
     lmi.set_matrix(M)
 
     def step(beta, rhs):
