@@ -393,8 +393,11 @@ def check_dg_certificate(M, blocks: BlockStructure, D_left, D_right, G, beta, *,
     """Check a D-G certificate of ``mu(M) <= beta`` in numpy; return its relative margin.
 
     Checks: ``D_L, D_R`` positive definite and in the commutant of the
-    structure, ``G`` Hermitian on the real blocks and zero elsewhere, and
-    :func:`dg_certificate_margin` ``<= tol``.
+    structure, ``G`` Hermitian on the real blocks and zero elsewhere,
+    :func:`dg_certificate_margin` ``<= tol``, and the exact bound of the
+    scalings (square root of the top eigenvalue of the pencil
+    ``(M^H D_L M + j(G M - M^H G^H), D_R)``, insensitive to how ``D`` is
+    scaled) at most ``beta (1 + 1e-8)``.
 
     Raises
     ------
@@ -414,6 +417,10 @@ def check_dg_certificate(M, blocks: BlockStructure, D_left, D_right, G, beta, *,
     if not m <= tol:
         raise VerificationError(f"check_dg_certificate: the D-G LMI is violated at beta = {beta:.6g} "
                                 f"(relative largest eigenvalue {m:.3g} > {tol:.1g}, or D not positive definite)")
+    bp = _pencil_beta(M, DL, DR, G)
+    if bp is None or bp > beta * (1 + 1e-8):
+        raise VerificationError(f"check_dg_certificate: the scalings prove only mu <= {bp} (pencil eigenvalue), "
+                                f"not {beta:.6g}")
     return m
 
 
@@ -1362,10 +1369,15 @@ def _certificate_report(d, tol):
     """Pure-numpy check of certificate arrays (no lmicontrol names: can be copied out and run alone).
 
     Returns a dict: ``max_margin`` (largest relative LMI eigenvalue over the
-    grid), ``min_eig_D``, ``structure_ok``, ``delta_sigma_min`` (smallest
+    grid), ``pencil_excess`` (largest ``beta_D,G / upper - 1``, with
+    ``beta_D,G^2`` the top eigenvalue of the pencil ``(M^H D_L M + j(G M - M^H G^H), D_R)``:
+    the exact bound the stored scalings prove, independent of the scaling of
+    ``D``; must be ``<= 1e-8``), ``min_eig_D``, ``structure_ok``, ``delta_sigma_min`` (smallest
     singular value of ``I - M Delta_lower`` relative to ``1 + |M| |Delta|``),
     ``delta_norm_times_lower`` (should be 1), ``M_mismatch`` (if ``A, B, C,
-    Dss`` are stored), ``failures`` (list of messages) and ``ok``.
+    Dss`` are stored: the largest relative difference, accepted up to
+    ``1e3 eps cond(j w I - A) |C| |B| / |M|``, the rounding level of an
+    ill-conditioned realization), ``failures`` (list of messages) and ``ok``.
     """
     fails = []
     omega, up, lo = (np.asarray(d[k], float) for k in ("omega", "upper", "lower"))
@@ -1388,7 +1400,7 @@ def _certificate_report(d, tol):
     if Ms.shape[1:] != (nz, nw) or DL.shape[1:] != (nz, nz) or DR.shape[1:] != (nw, nw) or G.shape[1:] != (nw, nz):
         return dict(ok=False, failures=["array shapes do not fit the block structure 'blk'"])
     herm = lambda X: 0.5 * (X + X.conj().T)
-    margins, mineig, struct_ok = np.empty(k), np.inf, True
+    margins, mineig, struct_ok, excess = np.empty(k), np.inf, True, -np.inf
     for i in range(k):
         M, L, R, Gi, b = Ms[i], DL[i], DR[i], G[i], up[i]
         # structure of D and G
@@ -1414,10 +1426,16 @@ def _certificate_report(d, tol):
         e = min(np.linalg.eigvalsh(herm(L)).min(), np.linalg.eigvalsh(herm(R)).min())
         mineig = min(mineig, e / sc)
         GM = Gi @ M
-        H = herm(M.conj().T @ L @ M + 1j * (GM - GM.conj().T) - b ** 2 * R)
+        Amat = herm(M.conj().T @ L @ M + 1j * (GM - GM.conj().T))
+        H = herm(Amat - b ** 2 * R)
         nM = np.linalg.norm(M, 2)
         scale = nM ** 2 * np.linalg.norm(L, 2) + b ** 2 * np.linalg.norm(R, 2) + 2 * np.linalg.norm(Gi, 2) * nM
         margins[i] = np.linalg.eigvalsh(H).max() / max(scale, 1e-300)
+        if e > 0:
+            # the smallest beta these scalings certify: top eigenvalue of the pencil (Amat, R)
+            Li = np.linalg.inv(np.linalg.cholesky(herm(R)))
+            bp = np.sqrt(max(np.linalg.eigvalsh(herm(Li @ Amat @ Li.conj().T)).max(), 0.0))
+            excess = max(excess, bp / b - 1 if b > 0 else (np.inf if bp > 0 else 0.0))
     if not struct_ok:
         fails.append("D or G is not in the scaling set of the structure")
     if not mineig > 0:
@@ -1425,9 +1443,12 @@ def _certificate_report(d, tol):
     if not margins.max() <= tol:
         i = int(np.argmax(margins))
         fails.append(f"the D-G LMI fails at omega = {omega[i]:.6g} (relative eigenvalue {margins[i]:.3g} > {tol:.1g})")
+    if excess > 1e-8:
+        fails.append(f"the stored scalings certify only a bound {excess:.3g} (relative) above 'upper'")
     if np.any(lo > up * (1 + 1e-6)):
         fails.append("lower > upper at some frequency")
-    out = dict(max_margin=float(margins.max()), min_eig_D=float(mineig), structure_ok=bool(struct_ok))
+    out = dict(max_margin=float(margins.max()), pencil_excess=float(excess), min_eig_D=float(mineig),
+               structure_ok=bool(struct_ok))
     # the worst perturbation
     Dl, wl = np.asarray(d["Delta_lower"], complex), float(d["omega_lower"])
     il = int(np.argmin(np.abs(omega - wl)))
@@ -1461,13 +1482,19 @@ def _certificate_report(d, tol):
     if all(key in d for key in ("A", "B", "C", "Dss")):
         A, B, C, Dss = (np.asarray(d[key], float) for key in ("A", "B", "C", "Dss"))
         n = A.shape[0]
-        mis = 0.0
+        mis, worst = 0.0, 0.0
         for i in range(k):
-            Mi = Dss + (C @ np.linalg.solve(1j * omega[i] * np.eye(n) - A, B) if n else 0)
-            mis = max(mis, np.abs(Mi - Ms[i]).max() / max(np.abs(Ms[i]).max(), 1e-300))
+            X = 1j * omega[i] * np.eye(n) - A
+            Mi = Dss + (C @ np.linalg.solve(X, B) if n else 0)
+            ref = max(np.abs(Ms[i]).max(), 1e-300)
+            e = np.abs(Mi - Ms[i]).max() / ref
+            # rounding error of either evaluation: eps cond(jwI - A) |C| |B| / |M|
+            allowed = 1e-9 + 1e3 * np.finfo(float).eps * (np.linalg.cond(X) if n else 1.0) * (
+                np.linalg.norm(C, 2) * np.linalg.norm(B, 2) / ref if n else 0.0)
+            mis, worst = max(mis, e), max(worst, e / allowed)
         out["M_mismatch"] = float(mis)
-        if mis > 1e-8:
-            fails.append(f"stored M differs from C (j w I - A)^-1 B + D (relative {mis:.3g})")
+        if worst > 1:
+            fails.append(f"stored M differs from C (j w I - A)^-1 B + D beyond rounding (relative {mis:.3g})")
     out["failures"] = fails
     out["ok"] = not fails
     return out
