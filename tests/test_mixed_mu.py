@@ -2,8 +2,7 @@
 
 References: a single real repeated scalar (mu = largest |real eigenvalue|, zero
 if none; the D-G bound is exact there, Meinsma, Shrivastava & Fu 1997:
-2 m_r + m_c + m_C <= 3), the rank-one closed form (derived below, cf. Young
-1994, "The rank one mixed mu problem and 'Kharitonov-type' analysis"), a
+2 m_r + m_c + m_C <= 3), the rank-one closed form (derived in ``rank_one_mu``, Young 1994), a
 purely complex structure (must reproduce analysis.mu), a brute-force search
 for two real scalars and one complex scalar, and the invariances of mu.
 Every bound is re-checked here with the public numpy checkers.
@@ -94,7 +93,10 @@ def rank_one_mu(a, b, bs):
 
         mu = min_x  sum_real |Re c_i + x Im c_i| + sqrt(1 + x^2) r.
 
-    (Young 1994, Automatica 30(12); Chen, Fan & Nett 1994.)  The function is
+    (Young 1994, "The rank one mixed mu problem and 'Kharitonov-type' analysis",
+    Automatica 30(12), who also shows that the D-G upper bound is exact here; the
+    same support-function argument as Qiu & Davison 1989, Systems & Control
+    Letters 13, for affine polynomial families.)  The function is
     convex, of the form alpha + beta x + r sqrt(1 + x^2) between the breakpoints
     -Re c_i / Im c_i: minimized exactly interval by interval.
     """
