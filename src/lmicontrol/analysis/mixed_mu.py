@@ -802,9 +802,12 @@ class _EigenTracker:
 
 def _best_real_candidate(M, qp, p):
     """(p, lambda) with lambda the eigenvalue of ``M Q(p)`` most likely to be made real and large:
-    maximal ``|Re lambda| - |Im lambda|``, with ``p`` negated if ``Re lambda < 0``."""
+    maximal ``|Re lambda| - |Im lambda|`` among the eigenvalues that are not negligible (a rank-one
+    full block makes ``M Q`` singular, and its zero eigenvalue is real but useless), with ``p``
+    negated if ``Re lambda < 0``."""
     lam = np.linalg.eigvals(M @ qp.Q(p))
-    k = int(np.argmax(np.abs(lam.real) - np.abs(lam.imag)))
+    big = np.abs(lam) > 1e-6 * max(np.abs(lam).max(), 1e-300)
+    k = int(np.argmax(np.where(big, np.abs(lam.real) - np.abs(lam.imag), -np.inf)))
     if lam[k].real < 0:
         return qp.negate(p), -lam[k]
     return p, lam[k]
