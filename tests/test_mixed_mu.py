@@ -197,7 +197,7 @@ def test_lower_le_upper_random_mixed_structures():
             assert res.upper <= mu_bounds(M, cplx).upper * (1 + 1e-6)
             gaps.append((res.upper - res.lower) / res.upper)
     assert len(gaps) == 20
-    assert np.median(gaps) < 1e-3          # measured median 3e-5 (the larger gaps: D-G conservatism)
+    assert np.median(gaps) < 1e-3          # measured 3e-5; larger gaps are mostly D-G conservatism
 
 
 def test_brute_force_two_real_one_complex_scalar():

@@ -89,7 +89,7 @@ import control
 import cvxpy as cp
 
 from ..errors import ConfigError, SolverError, VerificationError
-from .mu import Block, BlockStructure, frequency_response_matrices, mu_lower_bound, mu_upper_bound
+from .mu import BlockStructure, frequency_response_matrices, mu_lower_bound, mu_upper_bound
 
 __all__ = [
     "MixedMuOptions", "MixedMuBounds", "mixed_mu_bounds", "mixed_mu_upper_bound", "mixed_mu_lower_bound",
@@ -246,7 +246,6 @@ class _Scalings:
                 if b.real:
                     for H in self.block_basis(b.n_w):
                         self.g_terms.append((i, H))
-        self.real_blocks = [i for i, b in enumerate(bs.blocks) if b.real]
 
     def block_basis(self, r):
         """Basis of one repeated block's ``D_i`` (or ``G_i``): Hermitian, or diagonal (first ``r`` elements)."""
@@ -288,23 +287,6 @@ class _Scalings:
             GM[ws, :] = H @ M[zs, :]
             FG.append(1j * (GM - GM.conj().T))
         return FL, FR, FG
-
-    def coefficients(self, DR, G):
-        """Inverse of :meth:`matrices` (D from ``D_R``, G), by projection on the basis."""
-        bs = self.bs
-        y = []
-        for i, H in self.d_terms:
-            b, ws = bs.blocks[i], bs.w_slice(i)
-            blk = DR[ws, ws]
-            if H is None:
-                y.append(float(np.real(np.trace(blk))) / b.n_w)
-            else:
-                y.append(float(np.real(np.vdot(H, blk))) / float(np.real(np.vdot(H, H))))
-        g = []
-        for i, H in self.g_terms:
-            blk = G[bs.w_slice(i), bs.z_slice(i)]
-            g.append(float(np.real(np.vdot(H, blk))) / float(np.real(np.vdot(H, H))))
-        return np.array(y), np.array(g)
 
 
 # ===================================================================================== certificates
@@ -553,13 +535,15 @@ def _solve_sdp(prob: cp.Problem, solver: str) -> bool:
 
 
 class _DGLmi:
-    """``min t  s.t.  sum_k y_k F_k(M, beta) + sum_l g_l E_l(M) <= t I,  tr D_R = n_w, D_i >= I / cap, |g| <= cap``.
+    """``min t  s.t.  sum_k y_k F_k(M, beta) + sum_l g_l E_l(M) <= t R,  tr D_R = n_w, D_i >= I / cap, |g| <= cap``.
 
     ``F_k = M^H B_L,k M - beta^2 B_R,k`` and ``E_l = j(B_G,l M - M^H B_G,l^H)``
-    (FTD91) in the real form; the matrices are cvxpy Parameters (DPP), so the
-    problem of a structure is compiled once and re-solved for every ``beta``
-    and every frequency.  ``t <= 0`` at the optimum means ``beta`` is feasible
-    (within the cap); the trace normalization keeps the solution of order one.
+    (FTD91) in the real form, ``R`` positive definite (``I`` for bisection, the
+    previous ``D_R`` for a Dinkelbach step); the matrices are cvxpy Parameters
+    (DPP), so the problem of a structure is compiled once and re-solved for
+    every ``beta`` and every frequency.  ``t <= 0`` at the optimum means
+    ``beta`` is feasible (within the cap); the trace normalization keeps the
+    solution of order one.
     """
 
     def __init__(self, bs, cap, diagonal=False):
@@ -604,7 +588,6 @@ class _DGLmi:
         if ng:
             cons += [cp.abs(self.g) <= cap]
         self.prob = cp.Problem(cp.Minimize(self.t), cons)
-        self._M = None
 
     def set_matrix(self, M):
         FL, FR, FG = self.sc.lmi_terms(M)
@@ -612,7 +595,6 @@ class _DGLmi:
         self._FR = np.array([_realify(F).ravel() for F in FR])
         if FG:
             self.PG.value = np.array([_realify(F).ravel() for F in FG])
-        self._M = M
 
     def solve(self, beta, solver, rhs=None):
         """Candidate scalings ``(D_L, D_R, G)`` at ``beta`` and the optimal ``t`` (None on failure).
@@ -1351,10 +1333,9 @@ def write_certificate(path, response: MixedMuFrequencyResponse, sys=None) -> Pat
     if sys is not None:
         A, B, C, D = control.ssdata(_check_system(sys, bs))
         data.update(A=A, B=B, C=C, Dss=D)
+    from ..io import write_npz
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    with open(path, "wb") as fh:
-        np.savez(fh, **data)
+    write_npz(path, **data)            # atomic, deterministic bytes
     return path
 
 
