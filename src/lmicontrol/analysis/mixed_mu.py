@@ -1117,14 +1117,17 @@ class MixedMuBounds:
 
     @property
     def D_left(self):
+        """``D_L`` (``n_z x n_z``) of the certificate."""
         return self.certificate.D_left
 
     @property
     def D_right(self):
+        """``D_R`` (``n_w x n_w``) of the certificate."""
         return self.certificate.D_right
 
     @property
     def G(self):
+        """``G`` (``n_w x n_z``) of the certificate."""
         return self.certificate.G
 
 
