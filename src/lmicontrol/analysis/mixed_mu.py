@@ -89,6 +89,7 @@ import control
 import cvxpy as cp
 
 from ..errors import ConfigError, SolverError, VerificationError
+from ..lmi import SolverPolicy, solve_sdp
 from .mu import BlockStructure, frequency_response_matrices, mu_lower_bound, mu_upper_bound
 
 __all__ = [
@@ -502,36 +503,26 @@ def dg_scaled_matrix(M, D_left, D_right, G, beta) -> np.ndarray:
 
 
 # ===================================================================================== SDP
-def _solve_sdp(prob: cp.Problem, solver: str) -> bool:
-    """Solve one cvxpy problem (the module's only solver call); False if the solver failed.
+#: Solver options of the D-G LMIs (tighter than the synthesis kernels': the bound is certified exactly).
+DG_SOLVER_OPTIONS = {"CLARABEL": dict(tol_gap_abs=1e-9, tol_gap_rel=1e-9, tol_feas=1e-9, max_iter=100,
+                                      direct_solve_method="faer", max_threads=1, accept_unknown=True,
+                                      warm_start=False),
+                     "SCS": dict(eps=1e-8, max_iters=20000, warm_start=False)}
 
-    Clarabel with the faer linear solver on one thread (the project's setting
-    for small dense SDPs), QDLDL if this Clarabel build lacks faer; SCS as asked.
+
+def _solve_sdp(prob: cp.Problem, solver: str) -> bool:
+    """Solve one D-G LMI through :func:`lmicontrol.lmi.solve_sdp`; False if the solver failed.
+
     ``accept_unknown``: Clarabel's last iterate is returned when it stops on
-    insufficient progress (it often is a good scaling; it is certified anyway).
-    ``warm_start=False``: cvxpy would otherwise re-use the cached Clarabel solver
-    through its data-update path, whose result depends on the previous problem
-    (measured: 1e-9 relative differences that change the lower-bound starts), so
-    results would depend on the call history.  The status is not trusted:
-    callers certify the point in numpy.
+    insufficient progress (it is certified anyway).  ``warm_start=False``: cvxpy
+    would otherwise re-use the cached Clarabel solver through its data-update
+    path, whose result depends on the previous problem, so results would depend
+    on the call history (benchmarks/mixed_mu_results.md).  The status is not
+    trusted: callers certify the point in numpy.
     """
-    opts = {"CLARABEL": dict(tol_gap_abs=1e-9, tol_gap_rel=1e-9, tol_feas=1e-9, max_iter=100,
-                             direct_solve_method="faer", max_threads=1, accept_unknown=True),
-            "SCS": dict(eps=1e-8, max_iters=20000)}[solver]
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        try:
-            try:
-                prob.solve(solver=solver, warm_start=False, **opts)
-            except Exception as exc:  # clarabel raises a bare Exception for unknown settings
-                if "direct_solve_method" not in str(exc):
-                    raise
-                opts.pop("direct_solve_method"); opts.pop("max_threads")
-                prob.solve(solver=solver, warm_start=False, **opts)
-        except cp.error.SolverError:
-            return False
-    return prob.status in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE, cp.INFEASIBLE, cp.INFEASIBLE_INACCURATE,
-                           cp.UNBOUNDED, cp.UNBOUNDED_INACCURATE, "user_limit", cp.USER_LIMIT)
+    rec = solve_sdp(prob, SolverPolicy(solver, options=DG_SOLVER_OPTIONS))
+    return not rec.failed and rec.status in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE, cp.INFEASIBLE, cp.INFEASIBLE_INACCURATE,
+                                             cp.UNBOUNDED, cp.UNBOUNDED_INACCURATE, cp.USER_LIMIT)
 
 
 class _DGLmi:
