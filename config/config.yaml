@@ -66,10 +66,12 @@ missile:
     M_alpha: [0.0, 106.0]
 
 # ----------------------------------------------------------------------------
-# Controller designs (weights and settings per design id)
+# Controller designs (synthesis method, weights and settings per design id).
+# method selects the synthesis rule: hinf_lmi | lft | polytopic | dk
 # ----------------------------------------------------------------------------
 designs:
   manip_hinf:              # section 5.4.1
+    method: hinf_lmi           # H-infinity by LMIs (3.5.3)
     q2_deg: 180.0
     weights:
       W1: {given: inverse, gain: 1.25, zeros: [-0.007, -0.007], poles: [-0.7826, -0.7826]}
@@ -90,11 +92,13 @@ designs:
       method: trapezoidal
       iteration: newton
   manip_mu:                # section 5.4.2, (5.4.5); nominal plant at delta = 0 (assumption 39)
+    method: dk                 # D-K iteration (3.6.1); not in the pipeline yet
     weights:
       W1: {given: inverse, gain: 4.0, zeros: [-0.003, -0.003], poles: [-0.6, -0.6]}
       W2: {given: inverse, gain: 100.0, zeros: [], poles: []}
       Wu: {given: inverse, gain: 0.01, zeros: [-200.0, -200.0], poles: [-2.0, -2.0]}
   manip_lpv:               # section 5.4.3 (weights as printed there)
+    method: polytopic          # polytopic gain scheduling (4.2)
     weights:
       W1: {given: inverse, gain: 1.25, zeros: [-0.007, -0.007], poles: [-0.7826, -0.7826]}
       W2: {given: inverse, gain: 1.0e-4, zeros: [-1.0e+7], poles: [-10.0]}
@@ -114,6 +118,7 @@ designs:
       method: trapezoidal
       iteration: newton
   rtac_hinf:               # section 6.3
+    method: hinf_lmi           # H-infinity by LMIs (3.5.3)
     theta_deg: 45.0
     weights:
       W2: {given: inverse, gain: 0.2, zeros: [], poles: []}
@@ -128,6 +133,7 @@ designs:
       theta_max_deg: 84.0
       points: 43
   rtac_gs:                 # section 6.4
+    method: lft                # LFT gain scheduling (4.3)
     weights:
       W3: {given: inverse, gain: 8.0, zeros: [-0.1], poles: [-10.0]}
       Wn: {given: inverse, gain: 1000.0, zeros: [], poles: []}
@@ -156,6 +162,7 @@ designs:
       impulse:   {disturbance: impulse, amplitude: 1.0, t_final: 10.0}  # N s, applied at t = 0
     integration: {method: trapezoidal, iteration: newton, dt: 1.0e-3}
   missile_gs:              # section 7.3, (7.3.2)-(7.3.3)
+    method: lft                # LFT gain scheduling (4.3)
     weights:
       W1: {given: direct, num: [2.01], den: [1.0, 0.201]}
       W2: {given: direct, num: [9.678, 0.029, 0.0, 0.0], den: [1.0, 1.206e+4, 1.136e+7, 1.066e+10]}

@@ -34,6 +34,9 @@ $defs:
   weights:
     type: object
     additionalProperties: {$ref: "#/$defs/weight"}
+  method:
+    description: synthesis method of a design; selects the synthesis rule of the pipeline
+    enum: [hinf_lmi, lft, polytopic, dk]
 
 properties:
   numerics:
@@ -120,8 +123,9 @@ properties:
     properties:
       manip_lpv:
         type: object
-        required: [weights, synthesis, lpv_step, nonlinear]
+        required: [method, weights, synthesis, lpv_step, nonlinear]
         properties:
+          method: {$ref: "#/$defs/method"}
           weights: {$ref: "#/$defs/weights"}
           synthesis:
             type: object
@@ -152,5 +156,7 @@ properties:
         additionalProperties: false
     additionalProperties:
       type: object
+      required: [method]
       properties:
+        method: {$ref: "#/$defs/method"}
         weights: {$ref: "#/$defs/weights"}

@@ -2,7 +2,8 @@
 
 Structural checks use the JSON schema ``config/schema.yaml`` (the same one that
 the Snakefile passes to ``snakemake.utils.validate``); :func:`check_config`
-adds the semantic checks a schema cannot express.  Every failure raises
+adds the semantic checks a schema cannot express, generically by kind of key
+(intervals, frequency ranges, weights) plus the case studies' own checks.  Every failure raises
 :class:`~lmicontrol.errors.ConfigError` naming the offending key.
 """
 from __future__ import annotations
@@ -10,16 +11,16 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
-import yaml
 import jsonschema
 
 from .errors import ConfigError
+from .io import read_yaml
 from .weights import weight_from_spec
 
 
 def load_yaml(path) -> dict:
-    with open(path, encoding="utf-8") as fh:
-        return yaml.safe_load(fh)
+    """A YAML file as a dict (:func:`lmicontrol.io.read_yaml`)."""
+    return read_yaml(path)
 
 
 def validate_schema(config: dict, schema_path) -> None:
@@ -41,40 +42,76 @@ def _check_interval(key: str, interval) -> None:
             f"config.yaml: bounds '{key}' = {interval} are inverted or empty; write [lower, upper] with lower < upper")
 
 
-def check_config(config: dict) -> dict:
-    """Semantic checks: ordered parameter bounds, stable minimum-phase weights, epsilon consistent.
+def _is_interval(value) -> bool:
+    return (isinstance(value, (list, tuple)) and len(value) == 2
+            and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value))
 
-    Returns the config unchanged, so it can be chained.
+
+def _walk(node, path=""):
+    """``(path, key, value)`` for every entry of the nested config, depth first."""
+    if isinstance(node, dict):
+        for key, value in node.items():
+            where = f"{path}/{key}" if path else str(key)
+            yield where, str(key), value
+            yield from _walk(value, where)
+
+
+def check_config(config: dict, checks=()) -> dict:
+    """Semantic checks a schema cannot express, by kind of key, for every case study alike.
+
+    * every interval -- each entry of a ``*bounds`` mapping and every ``*_range``
+      pair -- is finite and ordered ``[lower, upper]`` with ``lower < upper``;
+    * every ``omega_range`` is positive (log frequency axes);
+    * every weight ``designs/<design>/weights/<name>`` is stable and minimum-phase;
+    * then each of ``checks`` (callables ``check(config)``, e.g. a case study's own
+      consistency checks such as :func:`lmicontrol.cases.rtac.check_parameters`).
+
+    Raises :class:`~lmicontrol.errors.ConfigError` naming the key.  Returns the config
+    unchanged, so it can be chained.
     """
-    for name, interval in config["manipulator"]["lpv"]["parameter_bounds"].items():
-        _check_interval(f"manipulator/lpv/parameter_bounds/{name}", interval)
-    for name, interval in config["rtac"]["gs_parameter_bounds"].items():
-        _check_interval(f"rtac/gs_parameter_bounds/{name}", interval)
-    for name, interval in config["missile"]["parameter_bounds"].items():
-        _check_interval(f"missile/parameter_bounds/{name}", interval)
-    _check_interval("rtac/open_loop_sigma/omega_range", config["rtac"]["open_loop_sigma"]["omega_range"])
-    if config["rtac"]["open_loop_sigma"]["omega_range"][0] <= 0:
-        raise ConfigError("config.yaml: rtac/open_loop_sigma/omega_range must be positive (log axis)")
+    for where, key, value in _walk(config):
+        if key.endswith("bounds") and isinstance(value, dict):
+            for name, interval in value.items():
+                if _is_interval(interval):
+                    _check_interval(f"{where}/{name}", interval)
+        elif key.endswith("_range") and _is_interval(value):
+            _check_interval(where, value)
+            if key == "omega_range" and value[0] <= 0:
+                raise ConfigError(f"config.yaml: {where} must be positive (log axis)")
     for design, spec in config["designs"].items():
         for wname, wspec in spec.get("weights", {}).items():
             try:
                 weight_from_spec(wspec, wname)
             except ConfigError as exc:
                 raise ConfigError(f"config.yaml: designs/{design}/weights/{wname}: {exc}") from None
-    # epsilon of Table 6.1 is derived from the other parameters; a mismatch signals a typo.
-    from .models.rtac import RTACParameters
-    rtac = RTACParameters.from_config(config["rtac"]["parameters"])
-    if abs(rtac.coupling - rtac.epsilon) > 5e-3:
-        raise ConfigError(
-            f"config.yaml: rtac/parameters/epsilon = {rtac.epsilon} disagrees with "
-            f"m e / sqrt((I + m e^2)(M + m)) = {rtac.coupling:.4f} (Table 6.1); check M, m, e, I")
+    for check in checks:
+        check(config)
     return config
 
 
+def case_checks() -> list:
+    """The ``check_parameters(config)`` functions of the case-study modules (``lmicontrol.cases.*``).
+
+    Found by importing every module of the package, so a new case study's checks
+    run without touching this module.  Used by :func:`load_config` and the Snakefile
+    (workflow scripts never import this module, so the pipeline's dependency walk
+    is not affected by the dynamic import).
+    """
+    import importlib
+    import pkgutil
+    from . import cases
+    checks = []
+    for info in sorted(pkgutil.iter_modules(cases.__path__), key=lambda m: m.name):
+        module = importlib.import_module(f"{cases.__name__}.{info.name}")
+        if callable(getattr(module, "check_parameters", None)):
+            checks.append(module.check_parameters)
+    return checks
+
+
 def load_config(path="config/config.yaml", schema_path=None) -> dict:
-    """Load, schema-validate and semantically check a configuration file."""
+    """Load, schema-validate and semantically check a configuration file (with :func:`case_checks`)."""
     path = Path(path)
     schema_path = Path(schema_path) if schema_path else path.with_name("schema.yaml")
     config = load_yaml(path)
     validate_schema(config, schema_path)
-    return check_config(config)
+    return check_config(config, case_checks())

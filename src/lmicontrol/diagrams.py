@@ -11,8 +11,8 @@ Every diagram shows the interconnection this project builds (see
 ``docs/assumptions.md`` 10, 11, 17 and 20): the mixed-sensitivity plant of
 :func:`lmicontrol.interconnect.mixed_sensitivity_plant`, the RTAC plants of
 :func:`~lmicontrol.interconnect.weighted_disturbance_plant` and
-:func:`lmicontrol.lpv_plants.rtac_lft_plant`, the missile plant of
-:func:`lmicontrol.lpv_plants.missile_lft_plant` and the pre-filter of
+:func:`lmicontrol.cases.rtac.rtac_lft_plant`, the missile plant of
+:func:`lmicontrol.cases.missile.missile_lft_plant` and the pre-filter of
 :meth:`lmicontrol.models.manipulator.TwoLinkManipulator.prefiltered_quasi_lpv`.
 Figures 5.12, 5.22 and 5.23 (mu-synthesis and the polytopic design) are drawn
 from the text of sections 5.4.2-5.4.3; the pipeline does not build those designs.
@@ -352,14 +352,15 @@ def diagram_texts(fig) -> list[str]:
 # ======================================================================================
 # Chapter 5: two-link manipulator
 # ======================================================================================
-def fig5_1_manipulator(q1_deg: float = 30.0, q2_deg: float = 50.0, delta_e_deg: float = 30.0) -> plt.Figure:
+def fig5_1_manipulator(delta_e_deg: float, q1_deg: float = 30.0, q2_deg: float = 50.0) -> plt.Figure:
     """Figure 5.1: planar two-link manipulator with the quantities of Table 5.1 and (5.2.1).
 
     Joint angles ``q1`` (arm 1 from the horizontal x axis) and ``q2`` (arm 2 from
     the extension of arm 1), joint torques ``u1, u2``, lengths ``l1, lc1, lce``,
     masses and inertias ``m1, I1`` (arm 1) and ``me, Ie`` (arm 2 and load, whose
     centre of mass is off the arm axis by ``delta_e``).  Horizontal plane, no
-    gravity (section 5.2).  The angles drawn are illustrative.
+    gravity (section 5.2).  ``delta_e_deg`` is that of Table 5.1; the joint angles
+    ``q1_deg``, ``q2_deg`` only pose the drawing.
     """
     d = BlockDiagram(11.0, 8.4, unit=0.5)
     base = np.array([2.0, 1.7])
@@ -411,7 +412,7 @@ def fig5_1_manipulator(q1_deg: float = 30.0, q2_deg: float = 50.0, delta_e_deg: 
     return d.fig
 
 
-def fig5_2_mixed_sensitivity(q2_deg: float = 180.0) -> plt.Figure:
+def fig5_2_mixed_sensitivity(q2_deg: float) -> plt.Figure:
     """Figure 5.2: perturbed system with the weights of the mixed-sensitivity design (5.4.1).
 
     As built by :func:`lmicontrol.interconnect.mixed_sensitivity_plant`: reference
@@ -494,7 +495,7 @@ def fig5_12_mu_synthesis() -> plt.Figure:
     uncertainty ``G (I + Wu Delta)`` (Figure 3.9); ``z1 = W1 e``, ``z2 = W2 u``,
     ``u = K e``.  Weights (5.4.5).  The nominal plant is ``delta = 0`` (inertia
     ``H0``); ``delta = (cos q2, sin q2)`` gives the linearization at ``q2``
-    (``interconnect.manipulator_mu_plant``).  Not yet built by the pipeline.
+    (``cases.manipulator_mu.manipulator_mu_plant``).  Not yet built by the pipeline.
     """
     d = BlockDiagram(15.0, 8.0)
     y = 3.0
@@ -505,7 +506,7 @@ def fig5_12_mu_synthesis() -> plt.Figure:
     G = d.block("G", (11.2, y), "$G(\\delta_1, \\delta_2)$", size=(2.6, 1.0))
     par = d.block("par1", (11.2, 4.7), "$\\delta_1 I_2$", size=(1.1, 0.7))
     par2 = d.block("par2", (11.2, 5.9), "$\\delta_2 I_2$", size=(1.1, 0.7))
-    # Wu before Delta (z_Delta = Wu u), as interconnect.manipulator_mu_plant builds it by
+    # Wu before Delta (z_Delta = Wu u), as cases.manipulator_mu.manipulator_mu_plant builds it by
     # default for the design; the same set of plants as Wu after Delta (docs/assumptions.md 39)
     Wu = d.block("Wu", (7.3, 4.7), "$W_u$", size=(1.0, 0.8))
     Dl = d.block("Delta", (8.6, 4.7), "$\\Delta$", size=(0.9, 0.8))
@@ -539,7 +540,7 @@ def fig5_12_mu_synthesis() -> plt.Figure:
     return d.fig
 
 
-def fig5_21_prefilter(time_constant: float = 1e-3) -> plt.Figure:
+def fig5_21_prefilter(time_constant: float) -> plt.Figure:
     """Figure 5.21: pre-filtering of the control signal, (5.4.18)-(5.4.20).
 
     ``u -> 1/(1 + sT) -> u_tilde -> E(p) x_dot = A(p) x + B u_tilde``; the dashed box
@@ -560,7 +561,7 @@ def fig5_21_prefilter(time_constant: float = 1e-3) -> plt.Figure:
     return d.fig
 
 
-def fig5_22_gain_scheduled_structure(time_constant: float = 1e-3) -> plt.Figure:
+def fig5_22_gain_scheduled_structure(time_constant: float) -> plt.Figure:
     """Figure 5.22: control structure of the polytopic gain-scheduled design (5.4.3), drawn from the text.
 
     ``e = r - q``, ``u = K(p) e``, pre-filter ``1/(1 + sT)``, quasi-LPV manipulator
@@ -589,13 +590,14 @@ def fig5_22_gain_scheduled_structure(time_constant: float = 1e-3) -> plt.Figure:
     return d.fig
 
 
-def fig5_23_augmented_plant(time_constant: float = 1e-3, bounds=(1.2, 6.0, 6.0)) -> plt.Figure:
+def fig5_23_augmented_plant(time_constant: float, parameter_bounds: dict) -> plt.Figure:
     """Figure 5.23: augmented plant interconnection of the polytopic design (5.4.3), drawn from the text.
 
     ``P(p)``: ``w = r``, ``e = r - q``, ``z1 = W1 e``, ``z2 = W2 u``, measurement
-    ``y = e``; control ``u`` through the pre-filter to ``G(p)``.  Bounds of
-    Table 5.2.  Not yet built by the pipeline.
+    ``y = e``; control ``u`` through the pre-filter to ``G(p)``.  ``parameter_bounds``
+    ``{p1: [lo, hi], p2: ..., p3: ...}`` (Table 5.2) are labelled ``|p_i| <= max(|lo|, |hi|)``.
     """
+    bounds = [max(abs(v) for v in parameter_bounds[name]) for name in parameter_bounds]
     d = BlockDiagram(15.0, 9.0)
     ye, yq, yc, y2, y1 = 5.7, 4.5, 3.4, 2.2, 6.9
     d.point("r", (0.2, ye))
@@ -668,7 +670,7 @@ def fig6_1_rtac(theta_deg: float = 35.0) -> plt.Figure:
     return d.fig
 
 
-def fig6_3_rtac_hinf(theta_deg: float = 45.0) -> plt.Figure:
+def fig6_3_rtac_hinf(theta_deg: float) -> plt.Figure:
     """Figure 6.3: interconnection of the RTAC H-infinity design (section 6.3).
 
     As built by :func:`lmicontrol.interconnect.weighted_disturbance_plant`: the
@@ -714,7 +716,7 @@ def fig6_4_rtac_lft() -> plt.Figure:
     return d.fig
 
 
-#: Measurement-noise readings of :func:`lmicontrol.lpv_plants.rtac_lft_plant` (``noise=``):
+#: Measurement-noise readings of :func:`lmicontrol.cases.rtac.rtac_lft_plant` (``noise=``):
 #: (noise input label, label of the noise added to ``[theta; z]``, ``w`` and ``y`` as listed in Figure 6.9).
 RTAC_NOISE_READINGS = {
     "both": ("$[n_\\theta;\\ n_z]$", None, "$w = [d,\\ n_\\theta,\\ n_z]$",
@@ -731,10 +733,10 @@ def _noise_reading(noise: str):
     return RTAC_NOISE_READINGS[noise]
 
 
-def fig6_8_rtac_gain_scheduled(noise: str = "both") -> plt.Figure:
+def fig6_8_rtac_gain_scheduled(noise: str) -> plt.Figure:
     """Figure 6.8: gain-scheduled control of the RTAC (section 6.4.1).
 
-    As built by :func:`lmicontrol.lpv_plants.rtac_lft_plant`: with the default
+    As built by :func:`lmicontrol.cases.rtac.rtac_lft_plant`: with the default
     ``noise="both"``, ``w = [d, n_theta, n_z]``, errors ``z = [W3 theta; W3 z]``,
     measurements ``y = [theta; z] + Wn [n_theta; n_z]``, control ``u = N``; the
     controller ``K(p)`` is scheduled by ``p = [cos theta, theta_dot sin theta]``
@@ -765,14 +767,16 @@ def fig6_8_rtac_gain_scheduled(noise: str = "both") -> plt.Figure:
     return d.fig
 
 
-def fig6_9_rtac_lft_gs(p1_bounds=(0.1, 1.0), p2_bounds=(-20.0, 20.0), noise: str = "both") -> plt.Figure:
+def fig6_9_rtac_lft_gs(parameter_bounds: dict, noise: str) -> plt.Figure:
     """Figure 6.9: LFT block diagram of the RTAC augmented plant (section 6.4.1, (4.3.6)-(4.3.8)).
 
     Upper LFT ``F_u(P, Theta)`` with ``Theta = blockdiag(theta1 I2, theta2)`` in the
     normalized parameters (``p1`` enters ``E(p1)`` with rank 2, ``p2`` one entry of
     ``A``), controller ``u = F_l(K, Theta) y`` with the same ``Theta``; ``r = 3``
-    scheduling channels ``w_theta, z_theta``.  ``noise`` as in :func:`fig6_8_rtac_gain_scheduled`.
+    scheduling channels ``w_theta, z_theta``.  ``parameter_bounds`` ``{p1: [lo, hi], p2: [lo, hi]}``
+    (Table 6.2); ``noise`` as in :func:`fig6_8_rtac_gain_scheduled`.
     """
+    p1_bounds, p2_bounds = parameter_bounds["p1"], parameter_bounds["p2"]
     _, _, w_text, y_text = _noise_reading(noise)
     d = BlockDiagram(13.6, 9.4)
     cx = 6.8
@@ -815,14 +819,16 @@ def fig6_9_rtac_lft_gs(p1_bounds=(0.1, 1.0), p2_bounds=(-20.0, 20.0), noise: str
 # ======================================================================================
 # Chapter 7: missile
 # ======================================================================================
-def fig7_1_missile_autopilot(z_alpha_bounds=(0.5, 4.0), m_alpha_bounds=(0.0, 106.0)) -> plt.Figure:
+def fig7_1_missile_autopilot(parameter_bounds: dict) -> plt.Figure:
     """Figure 7.1: missile control autopilot (section 7.3.1), with a sketch of the airframe.
 
-    As built by :func:`lmicontrol.lpv_plants.missile_lft_plant`: reference ``r`` of
+    As built by :func:`lmicontrol.cases.missile.missile_lft_plant`: reference ``r`` of
     ``a_zv``, ``e = r - a_zv``, ``z1 = W1 e``, ``z2 = W2 delta_m``, the controller
     measures ``y = [e, q]`` and commands ``u = delta_m`` (``u = K y``); plant and
-    controller are scheduled by the measured ``(Z_alpha, M_alpha)``.
+    controller are scheduled by the measured ``(Z_alpha, M_alpha)``.  ``parameter_bounds``
+    ``{Z_alpha: [lo, hi], M_alpha: [lo, hi]}`` (section 7.2) label the box.
     """
+    z_alpha_bounds, m_alpha_bounds = parameter_bounds["Z_alpha"], parameter_bounds["M_alpha"]
     d = BlockDiagram(15.0, 9.4)
     y = 3.4
     d.point("r", (0.4, y))

@@ -31,3 +31,21 @@ class VerificationError(LmiControlError):
 
 class SimulationError(LmiControlError):
     """A simulation failed (no convergence, state left its admissible set, ...)."""
+
+
+class UndeclaredConfigError(LmiControlError, KeyError):
+    """A workflow script read a config section that its rule does not declare in its ``params``.
+
+    Raised by :class:`lmicontrol.pipeline.ConfigView`; a ``KeyError`` so that mapping
+    code treats it as a missing key, but never swallowed by ``get`` or ``in``.
+    """
+
+    def __init__(self, rule: str, section: str, declared):
+        self.rule, self.section, self.declared = rule, section, sorted(declared)
+        super().__init__(
+            f"rule {rule!r} reads config section '{section}' but does not declare it: add \"{section}\" (or a "
+            f"section above it) to config_sections(...) in the rule's params, so that a change of it reruns "
+            f"the rule. Declared: {self.declared or 'nothing'}")
+
+    def __str__(self):
+        return self.args[0]

@@ -14,8 +14,12 @@ from .errors import ConfigError
 from .weights import Weight
 
 
-def _block_diag_weight(weight: Weight, size: int):
-    """(A, B, C, D) of ``weight * I_size`` for a proper weight (empty A if static)."""
+def weight_blocks(weight: Weight, size: int):
+    """``(A, B, C, D)`` of ``weight * I_size`` for a proper scalar weight (empty ``A`` if static).
+
+    The same scalar weight on every one of ``size`` channels (the diagonal weights of
+    the thesis, e.g. (5.4.5)), as block-diagonal Kronecker products of its realization.
+    """
     A, B, C, D = control.ssdata(weight.ss())
     eye = np.eye(size)
     return np.kron(eye, A), np.kron(eye, B), np.kron(eye, C), np.kron(eye, D)
@@ -61,7 +65,7 @@ def improper_weight_times_plant(weight: Weight, plant: control.StateSpace):
     if remainder.size == 0 or np.all(remainder == 0):
         empty = np.zeros((0, 0))
         return C_x, D_u, empty, np.zeros((0, A.shape[0])), np.zeros((0, B.shape[1])), np.zeros((p, 0))
-    Ar, Br, Cr, Dr = _block_diag_weight(Weight(tuple(remainder), weight.den, weight.name + "_rem"), p)
+    Ar, Br, Cr, Dr = weight_blocks(Weight(tuple(remainder), weight.den, weight.name + "_rem"), p)
     # remainder acts on y = C x + D u
     return C_x + Dr @ C, D_u + Dr @ D, Ar, Br @ C, Br @ D, Cr
 
@@ -115,17 +119,17 @@ def mixed_sensitivity_plant(plant: control.StateSpace, W1: Weight | None = None,
     blocks = [(Ag, np.zeros((n, p)), Bg, None)]
     z_rows = []
     if W1 is not None:
-        A1, B1, C1, D1 = _block_diag_weight(W1, p)
+        A1, B1, C1, D1 = weight_blocks(W1, p)
         # x1' = A1 x1 + B1 (w - Cg xg - Dg u)
         blocks.append((A1, B1, -B1 @ Dg, -B1 @ Cg))
         z_rows.append((-D1 @ Cg, {len(blocks) - 1: C1}, D1, -D1 @ Dg))
     if W2 is not None:
-        A2, B2, C2, D2 = _block_diag_weight(W2, m)
+        A2, B2, C2, D2 = weight_blocks(W2, m)
         blocks.append((A2, np.zeros((A2.shape[0], p)), B2, None))
         z_rows.append((np.zeros((m, n)), {len(blocks) - 1: C2}, np.zeros((m, p)), D2))
     if W3 is not None:
         if W3.is_proper:
-            A3, B3, C3, D3 = _block_diag_weight(W3, p)
+            A3, B3, C3, D3 = weight_blocks(W3, p)
             blocks.append((A3, np.zeros((A3.shape[0], p)), B3 @ Dg, B3 @ Cg))
             z_rows.append((D3 @ Cg, {len(blocks) - 1: C3}, np.zeros((p, p)), D3 @ Dg))
         else:
@@ -156,11 +160,11 @@ def weighted_disturbance_plant(plant: control.StateSpace, n_disturbance: int,
     blocks = [(A, Bd, Bu, None)]
     z_rows = []
     if W_control is not None:
-        A2, B2, C2, D2 = _block_diag_weight(W_control, m)
+        A2, B2, C2, D2 = weight_blocks(W_control, m)
         blocks.append((A2, np.zeros((A2.shape[0], n_disturbance)), B2, None))
         z_rows.append((np.zeros((m, n)), {len(blocks) - 1: C2}, np.zeros((m, n_disturbance)), D2))
     if W_output is not None:
-        A3, B3, C3, D3 = _block_diag_weight(W_output, p)
+        A3, B3, C3, D3 = weight_blocks(W_output, p)
         blocks.append((A3, B3 @ Dd, B3 @ Du, B3 @ C))
         z_rows.append((D3 @ C, {len(blocks) - 1: C3}, D3 @ Dd, D3 @ Du))
     P = _assemble_generalized_plant(blocks, z_rows, (C, Dd, Du))
@@ -196,151 +200,3 @@ def disturbance_closed_loop(plant: control.StateSpace, controller: control.State
     D_ext = np.vstack([D, D_u, D])
     extended = control.ss(A, B, C_ext, D_ext)
     return closed_loop(extended, controller, nmeas=p, ncon=m)
-
-
-def _weight_blocks(weight: Weight, size: int):
-    """(A, B, C, D) of ``weight * I_size`` for a proper weight; raises ConfigError if improper."""
-    if not weight.is_proper:
-        raise ConfigError(f"manipulator_mu_plant: weight {weight.name} must be proper (5.4.5 weights are)")
-    return _block_diag_weight(weight, size)
-
-
-def manipulator_mu_plant(params, weights: dict, *, uncertainty_weight: str = "after_delta"):
-    """Generalized plant of Figure 5.12 for the mu-synthesis of section 5.4.2.
-
-    Linearized manipulator ``H(q2) q'' = u~`` (5.3.3)-(5.3.4) with the
-    parametric decomposition of section 5.4.1,
-
-        H(q2) = H0 + delta1 a3 M + delta2 a4 M,   H0 = [[a1, a2], [a2, a2]],
-        M = [[2, 1], [1, 0]],  delta1 = cos q2,  delta2 = sin q2,
-
-    pulled out as two 2x2 channels with the joint *acceleration* as their
-    output: ``z_delta1 = z_delta2 = q''``, ``w_delta_i = delta_i z_delta_i`` and
-
-        H0 q'' = u~ - a3 M w_delta1 - a4 M w_delta2
-
-    (closing ``w_delta_i = delta_i q''`` gives back ``H(q2) q'' = u~``).  The
-    input-multiplicative uncertainty of Figure 3.9 is ``u~ = (I + Wu Delta) u``
-    with a 2x2 complex ``Delta``: ``z_Delta = u`` and ``u~ = u + Wu w_Delta``
-    (``Wu`` after ``Delta``, as drawn in Figure 3.9).  Performance outputs are
-    ``W1 e`` and ``W2 u`` with ``e = r - q``; the measurement is ``y = e``, so
-    ``u = K y`` is the error-feedback controller of Figure 5.12.  Every scalar
-    weight acts on both channels (diagonal weights of (5.4.5)).
-
-    Parameters
-    ----------
-    params : ManipulatorParameters
-        Table 5.1 parameters (only ``inertia_constants`` is used).
-    weights : dict
-        ``{"W1": Weight, "W2": Weight, "Wu": Weight}`` -- the weights themselves
-        (not their inverses), e.g. ``case_studies.design_weights(cfg, "manip_mu")``.
-        All must be proper.
-    uncertainty_weight : {"after_delta", "before_delta"}
-        Where the scalar ``Wu`` sits in ``u~ = (I + Wu Delta) u``: after ``Delta``
-        (``z_Delta = u``, ``u~ = u + Wu w_Delta``, the drawing of Figure 3.9; default) or
-        before it (``z_Delta = Wu u``, ``u~ = u + w_Delta``).  Both give the same perturbed
-        plants and the same mu (moving a scalar weight across a full block is a
-        D-scaling), but not the same *unscaled* H-infinity problem: after ``Delta``
-        the feedthrough ``z_delta <- w_Delta`` is ``Wu(inf) H0^-1`` (norm 227 with the
-        (5.4.5) weights), which no controller changes.
-
-    Returns
-    -------
-    P : control.StateSpace
-        Inputs ``[w_delta1 (2), w_delta2 (2), w_Delta (2), r (2), u (2)]``,
-        outputs ``[z_delta1 (2), z_delta2 (2), z_Delta (2), W1 e (2), W2 u (2), y (2)]``;
-        states ``[q (2), q' (2), x_W1, x_W2, x_Wu]``.
-    info : dict
-        Channel sizes (``n_delta1``, ``n_delta2``, ``n_Delta``, ``n_r``, ``n_u``,
-        ``n_z_perf``, ``n_y``, ``nmeas``, ``ncon``) and the block structures:
-        ``uncertainty_thesis`` (three complex full 2x2 blocks, the mu-Toolbox
-        treatment of 5.4.2), ``uncertainty_true`` (``delta1 I2``, ``delta2 I2``
-        real repeated scalars, treated as complex by ``analysis.mu``, and the
-        full ``Delta``), and ``rp_thesis`` / ``rp_true`` (the same plus the 2x4
-        performance block).
-
-    Notes
-    -----
-    Hand-written state-space assembly (python-control's ``interconnect`` would
-    need the algebraic loop ``q'' = H0^-1 (...)`` named signal by signal; the
-    loop is solved here in closed form with ``H0^-1``).  The delta-channels
-    have a direct feedthrough (``z_delta`` depends on ``w_delta``, ``w_Delta``
-    and ``u`` without dynamics): see docs/assumptions.md, item 31.
-    """
-    from .analysis.mu import Block, BlockStructure
-    for key in ("W1", "W2", "Wu"):
-        if key not in weights:
-            raise ConfigError(f"manipulator_mu_plant: weights must contain W1, W2 and Wu (missing {key})")
-    a1, a2, a3, a4 = params.inertia_constants
-    H0 = np.array([[a1, a2], [a2, a2]])
-    M = np.array([[2.0, 1.0], [1.0, 0.0]])
-    H0inv = np.linalg.inv(H0)
-    if uncertainty_weight not in ("after_delta", "before_delta"):
-        raise ConfigError("manipulator_mu_plant: uncertainty_weight must be 'after_delta' or 'before_delta', "
-                          f"got {uncertainty_weight!r}")
-    after = uncertainty_weight == "after_delta"
-    A1, B1, C1, D1 = _weight_blocks(weights["W1"], 2)
-    A2, B2, C2, D2 = _weight_blocks(weights["W2"], 2)
-    Au, Bu, Cu, Du = _weight_blocks(weights["Wu"], 2)
-    n1, n2, nu = A1.shape[0], A2.shape[0], Au.shape[0]
-    n = 4 + n1 + n2 + nu
-    i1, i2, iu = slice(4, 4 + n1), slice(4 + n1, 4 + n1 + n2), slice(4 + n1 + n2, n)
-    # input columns
-    c_d1, c_d2, c_D, c_r, c_u = (slice(0, 2), slice(2, 4), slice(4, 6), slice(6, 8), slice(8, 10))
-    # acceleration q'' = H0^-1 (u + Cu x_Wu + Du w_Delta - a3 M w_d1 - a4 M w_d2)  as (C_acc, D_acc)
-    # (or with Wu before Delta: q'' = H0^-1 (u + w_Delta - a3 M w_d1 - a4 M w_d2))
-    C_acc = np.zeros((2, n))
-    D_acc = np.zeros((2, 10))
-    D_acc[:, c_d1] = -a3 * H0inv @ M
-    D_acc[:, c_d2] = -a4 * H0inv @ M
-    D_acc[:, c_u] = H0inv
-    if after:
-        C_acc[:, iu] = H0inv @ Cu
-        D_acc[:, c_D] = H0inv @ Du
-    else:
-        D_acc[:, c_D] = H0inv
-
-    A = np.zeros((n, n))
-    B = np.zeros((n, 10))
-    A[0:2, 2:4] = np.eye(2)                         # q' = v
-    A[2:4] = C_acc                                  # v' = q''
-    B[2:4] = D_acc
-    A[i1, i1] = A1                                  # W1 driven by e = r - q
-    A[i1, 0:2] = -B1
-    B[i1, c_r] = B1
-    A[i2, i2] = A2                                  # W2 driven by u
-    B[i2, c_u] = B2
-    A[iu, iu] = Au                                  # Wu driven by w_Delta (Figure 3.9) or by u
-    B[iu, c_D if after else c_u] = Bu
-
-    C = np.zeros((12, n))
-    D = np.zeros((12, 10))
-    C[0:2], D[0:2] = C_acc, D_acc                   # z_delta1 = q''
-    C[2:4], D[2:4] = C_acc, D_acc                   # z_delta2 = q''
-    if after:
-        D[4:6, c_u] = np.eye(2)                     # z_Delta = u
-    else:
-        C[4:6, iu] = Cu                             # z_Delta = Wu u
-        D[4:6, c_u] = Du
-    C[6:8, i1] = C1                                 # W1 e
-    C[6:8, 0:2] = -D1
-    D[6:8, c_r] = D1
-    C[8:10, i2] = C2                                # W2 u
-    D[8:10, c_u] = D2
-    C[10:12, 0:2] = -np.eye(2)                      # y = e = r - q
-    D[10:12, c_r] = np.eye(2)
-    names_in = ["w_d1_1", "w_d1_2", "w_d2_1", "w_d2_2", "w_D1", "w_D2", "r1", "r2", "u1", "u2"]
-    names_out = ["z_d1_1", "z_d1_2", "z_d2_1", "z_d2_2", "z_D1", "z_D2", "W1e1", "W1e2",
-                 "W2u1", "W2u2", "y1", "y2"]
-    P = control.ss(A, B, C, D, inputs=names_in, outputs=names_out)
-    unc_thesis = BlockStructure([Block("full", 2, 2, name="delta1"), Block("full", 2, 2, name="delta2"),
-                                 Block("full", 2, 2, name="Delta")])
-    unc_true = BlockStructure([Block("repeated", 2, 2, real=True, name="delta1"),
-                               Block("repeated", 2, 2, real=True, name="delta2"),
-                               Block("full", 2, 2, name="Delta")])
-    info = {"n_delta1": 2, "n_delta2": 2, "n_Delta": 2, "n_r": 2, "n_u": 2, "n_z_perf": 4, "n_y": 2,
-            "nmeas": 2, "ncon": 2, "n_states": n,
-            "uncertainty_thesis": unc_thesis, "uncertainty_true": unc_true,
-            "rp_thesis": unc_thesis.with_performance_block(2, 4),
-            "rp_true": unc_true.with_performance_block(2, 4)}
-    return P, info

@@ -59,6 +59,13 @@ def read_json(path):
     return json.loads(Path(path).read_text(encoding="utf-8"))
 
 
+def read_yaml(path):
+    """A YAML file (``yaml.safe_load``), e.g. ``config/figures.yaml``."""
+    import yaml
+    with open(path, encoding="utf-8") as fh:
+        return yaml.safe_load(fh)
+
+
 def write_text(path, text: str) -> None:
     with atomic_path(path) as tmp:
         tmp.write_text(text, encoding="utf-8")
@@ -133,3 +140,81 @@ def read_affine_system(path):
             n_states=meta["n_states"], box=box, descriptor=data["descriptor"],
             descriptor_terms=list(data["descriptor_terms"]))
     return system, meta
+
+
+def write_plant(path, problem) -> None:
+    """Cache the plant of a :class:`~lmicontrol.cases.DesignProblem` with its ``metadata``.
+
+    A descriptor LPV plant (``method: polytopic``) goes through
+    :func:`write_affine_system` (with ``nmeas``, ``ncon``), any state-space plant
+    (H-infinity, LFT) through :func:`write_statespace`.
+    """
+    if hasattr(problem.plant, "system_matrix"):
+        write_affine_system(path, problem.plant, nmeas=problem.nmeas, ncon=problem.ncon, **problem.metadata)
+    else:
+        write_statespace(path, problem.plant, **problem.metadata)
+
+
+# ----------------------------------------------------------------------------- typed controllers
+def write_controller(path, controller, mat_path=None) -> None:
+    """Cache a typed controller (:mod:`lmicontrol.controllers`) as ``.npz``, and as ``.mat`` if ``mat_path``.
+
+    LTI and LFT controllers are written by :func:`write_statespace` (arrays
+    ``A, B, C, D`` and the JSON ``metadata``); polytopic ones as the stacked vertex
+    arrays ``A, B, C, D`` (vertex first), ``corners`` and ``metadata`` (format:
+    ``results/README.md``).  The ``.mat`` file holds the same arrays and the
+    kind's scalar entries (``gamma``, ``feedback``, partition, box).
+    """
+    if controller.kind in ("lti", "lft"):
+        write_statespace(path, controller.system, **controller.metadata)
+    elif controller.kind == "polytopic":
+        write_npz(path, **controller.arrays(),
+                  metadata=np.array(json.dumps(_to_jsonable(controller.metadata), sort_keys=True)))
+    else:
+        raise ValueError(f"write_controller: unknown controller kind {controller.kind!r}")
+    if mat_path is not None:
+        write_mat(mat_path, controller.mat_contents())
+
+
+def controller_kind(arrays: set, metadata: dict) -> str:
+    """The kind of a stored controller: ``metadata["kind"]`` if present, else from the content.
+
+    ``"polytopic"`` when there is a ``corners`` array, ``"lft"`` when the metadata has
+    ``block_sizes``, otherwise ``"lti"`` (the files written so far carry no ``kind`` key).
+    """
+    if "kind" in metadata:
+        return metadata["kind"]
+    if "corners" in arrays:
+        return "polytopic"
+    return "lft" if "block_sizes" in metadata else "lti"
+
+
+def read_controller(path):
+    """Inverse of :func:`write_controller`: an :class:`~lmicontrol.controllers.LTI`,
+    :class:`~lmicontrol.controllers.LFTScheduled` or :class:`~lmicontrol.controllers.Polytopic`.
+
+    Raises
+    ------
+    ConfigError
+        If the file is not a controller of a known kind (or lacks the entries of its kind).
+    """
+    import control
+    from .controllers import LTI, LFTScheduled, Polytopic, box_from_metadata
+    from .errors import ConfigError
+    with np.load(path, allow_pickle=False) as data:
+        meta = json.loads(str(data["metadata"])) if "metadata" in data else {}
+        arrays = {key: data[key] for key in data.files if key != "metadata"}
+    missing = [key for key in "ABCD" if key not in arrays]
+    if missing:
+        raise ConfigError(f"{path}: not a controller file (no arrays {missing})")
+    kind = controller_kind(set(arrays), meta)
+    if kind == "lti":
+        return LTI(control.ss(arrays["A"], arrays["B"], arrays["C"], arrays["D"]), metadata=meta)
+    if kind == "lft":
+        if "block_sizes" not in meta:
+            raise ConfigError(f"{path}: LFT controller without 'block_sizes' in its metadata")
+        return LFTScheduled(control.ss(arrays["A"], arrays["B"], arrays["C"], arrays["D"]), list(meta["block_sizes"]),
+                            box_from_metadata(meta), metadata=meta)
+    if kind == "polytopic":
+        return Polytopic(arrays["A"], arrays["B"], arrays["C"], arrays["D"], box_from_metadata(meta), metadata=meta)
+    raise ConfigError(f"{path}: unknown controller kind {kind!r} (lti, lft or polytopic)")

@@ -95,6 +95,18 @@ class ParameterBox:
         grids = np.meshgrid(*([[-1.0, 1.0]] * K), indexing="ij")
         return np.stack([g.ravel() for g in grids], axis=1) if K else np.zeros((1, 0))
 
+    def multilinear_weights(self, p) -> np.ndarray:
+        """Convex weights ``alpha`` of ``p`` over :meth:`normalized_corners` (multilinear interpolation).
+
+        ``alpha_i = prod_j (1 + c_ij theta_j) / 2`` with ``theta = normalize(p)``
+        clipped to ``[-1, 1]`` and ``c_i`` the normalized corner ``i``: ``alpha_i >= 0``,
+        ``sum alpha_i = 1``, ``sum alpha_i Pi_i = p`` inside the box -- the polytopic
+        coordinates of section 4.2 used to schedule ``K(p) = sum alpha_i(p) K_i``.
+        A point outside the box gets the weights of its projection onto the box.
+        """
+        theta = np.clip(self.normalize(np.atleast_1d(np.asarray(p, float)).ravel()), -1.0, 1.0)
+        return np.prod(0.5 * (1.0 + self.normalized_corners() * theta[None, :]), axis=1)
+
     def sample_normalized(self, n: int, rng: np.random.Generator) -> np.ndarray:
         """``n`` points drawn uniformly in ``[-1, 1]^K`` (rows)."""
         return rng.uniform(-1.0, 1.0, size=(n, self.n_parameters))

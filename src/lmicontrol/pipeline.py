@@ -1,29 +1,243 @@
-"""Glue between Snakemake scripts and the library: set-up, figure registry, summary."""
+"""Glue between the Snakemake workflow and the library.
+
+* :func:`setup_script` -- first call of every workflow script: pinned threads, the
+  rule's log, and a :class:`ConfigView` holding only the config sections the
+  rule declares in its ``params`` (:func:`config_sections`), so that a script
+  cannot read a section whose change would not rerun it;
+* :func:`library_sources` -- the library files a script imports (transitively,
+  found by walking the imports with :mod:`ast`), the inputs through which a
+  library edit reruns exactly the jobs that depend on it;
+  :func:`check_library_inputs` makes a rule that forgets them fail loudly;
+* the figure registry ``config/figures.yaml`` (:func:`load_figure_registry`,
+  :func:`diagram_options`) from which the figure targets are generated.
+
+Hand-written: Snakemake tracks a rule's script file but not the modules it
+imports, and has no view of the config restricted to a rule's ``params``.
+"""
 from __future__ import annotations
 
+import ast
+import functools
+import os
 from pathlib import Path
 
+from .errors import ConfigError, UndeclaredConfigError
+from .io import read_yaml
 from .reproducibility import pin_threads
-from .config import load_yaml
+
+__all__ = ["ConfigView", "declared_config", "setup_script", "config_sections", "lookup", "library_sources",
+           "check_library_inputs", "load_figure_registry", "figure_tag", "figure_outputs", "diagram_options",
+           "diagram_sections", "sweep_values"]
+
+#: The library package whose modules :func:`library_sources` follows.
+PACKAGE = "lmicontrol"
+_PACKAGE_DIR = Path(__file__).resolve().parent
 
 
-def setup_script(snakemake) -> dict:
+# ----------------------------------------------------------------------------- config views
+class _Partial(dict):
+    """A config node above the declared sections (only some of its keys are declared)."""
+
+
+class ConfigView:
+    """Read-only view of the config sections a rule declares (``"a/b/c"`` paths).
+
+    ``view["a"]["b"]["c"]`` returns the declared section itself (a plain value or
+    dict); a key above it that was not declared raises
+    :class:`~lmicontrol.errors.UndeclaredConfigError` naming the section and the
+    rule -- for ``[]``, ``get`` and ``in`` alike, so that a script never falls
+    back silently to a default for a section that would not rerun it.
+    """
+
+    def __init__(self, node: _Partial, rule: str, declared, prefix: str = ""):
+        self._node, self._rule, self._declared, self._prefix = node, rule, tuple(declared), prefix
+
+    def _path(self, key) -> str:
+        return f"{self._prefix}{key}"
+
+    def __getitem__(self, key):
+        if key not in self._node:
+            raise UndeclaredConfigError(self._rule, self._path(key), self._declared)
+        value = self._node[key]
+        if isinstance(value, _Partial):
+            return ConfigView(value, self._rule, self._declared, f"{self._path(key)}/")
+        return value
+
+    def get(self, key, default=None):
+        """As ``view[key]``: an undeclared key raises, it never returns ``default``."""
+        return self[key]
+
+    def __contains__(self, key):
+        self[key]
+        return True
+
+    def __iter__(self):
+        raise TypeError(f"rule {self._rule!r}: config node '{self._prefix or '/'}' is only partly declared "
+                        f"({list(self._declared)}); iterate over a declared section")
+
+    def __repr__(self):
+        return f"ConfigView(rule={self._rule!r}, declared={list(self._declared)})"
+
+
+def declared_config(sections: dict, rule: str = "?") -> ConfigView:
+    """The :class:`ConfigView` of ``sections`` (``{"a/b": value}``, as :func:`config_sections` returns)."""
+    root = _Partial()
+    paths = sorted(sections, key=lambda path: path.count("/"))
+    for path in paths:
+        keys = path.split("/")
+        if any("/".join(keys[:i]) in sections for i in range(1, len(keys))):
+            continue                                   # a section above it is declared: covered
+        node = root
+        for key in keys[:-1]:
+            node = node.setdefault(key, _Partial())
+        node[keys[-1]] = sections[path]
+    return ConfigView(root, rule, paths)
+
+
+def setup_script(snakemake) -> ConfigView:
     """Call first in every workflow script: pins BLAS threads, logs to the rule's log file,
-    and returns the (already validated) config."""
+    and returns the config sections the rule declares (``params.config``) as a :class:`ConfigView`."""
     import logging
-    config = snakemake.config
-    pin_threads(int(config["numerics"]["blas_threads"]))
+    pin_threads(int(snakemake.config["numerics"]["blas_threads"]))
     if len(snakemake.log):
         Path(snakemake.log[0]).parent.mkdir(parents=True, exist_ok=True)
         logging.basicConfig(filename=snakemake.log[0], filemode="w", level=logging.INFO,
                             format="%(levelname)s %(name)s: %(message)s", force=True)
-    logging.getLogger("lmicontrol").info("rule %s", getattr(snakemake, "rule", "?"))
-    return config
+    rule = getattr(snakemake, "rule", "?")
+    logging.getLogger("lmicontrol").info("rule %s", rule)
+    return declared_config(dict(getattr(snakemake.params, "config", None) or {}), rule)
 
 
+def lookup(config, path: str):
+    """The config value at ``"a/b/c"``; :class:`ConfigError` naming the path if it does not exist."""
+    node = config
+    for key in path.split("/"):
+        if isinstance(node, dict) and key not in node:
+            raise ConfigError(f"config.yaml has no section '{path}'")
+        node = node[key]
+    return node
+
+
+def config_sections(config: dict, *paths: str):
+    """The config sections (``"a/b/c"`` paths) a rule depends on, for its ``params``.
+
+    Snakemake reruns the rule when one of them changes (its ``params`` rerun
+    trigger); the script gets exactly these from :func:`setup_script`.  Paths
+    with wildcards (``"designs/{design}/synthesis"``) give a function of the
+    wildcards, as Snakemake takes for ``params``.
+    """
+    if any("{" in path for path in paths):
+        def sections(wildcards):
+            values = dict(wildcards.items())
+            return config_sections(config, *(path.format(**values) for path in paths))
+        return sections
+    return {path: lookup(config, path) for path in paths}
+
+
+# ----------------------------------------------------------------------------- library dependencies
+def _module_file(name: str) -> Path | None:
+    """Source file of the library module ``name`` (``lmicontrol.a.b``), or None if there is none."""
+    parts = name.split(".")
+    if parts[0] != PACKAGE:
+        return None
+    base = _PACKAGE_DIR.joinpath(*parts[1:])
+    for candidate in (base / "__init__.py", base.with_suffix(".py")):
+        if candidate.is_file():
+            return candidate
+    return None
+
+
+def _imported_names(tree: ast.AST, module: str | None, is_package: bool) -> set[str]:
+    """Every module name an AST imports (anywhere, also inside functions), relative imports resolved."""
+    package = module if is_package else (module.rpartition(".")[0] if module else "")
+    names = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            names.update(alias.name for alias in node.names)
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = package.split(".")
+                base = base[:len(base) - (node.level - 1)] if node.level > 1 else base
+                prefix = ".".join(base)
+                source = f"{prefix}.{node.module}" if node.module else prefix
+            else:
+                source = node.module
+            names.add(source)
+            names.update(f"{source}.{alias.name}" for alias in node.names)   # submodules, if they are
+    out = set()
+    for name in names:
+        parts = name.split(".")
+        out.update(".".join(parts[:i]) for i in range(1, len(parts) + 1))   # importing a.b.c runs a, a.b
+    return {name for name in out if name.split(".")[0] == PACKAGE and _module_file(name) is not None}
+
+
+@functools.lru_cache(maxsize=None)
+def _module_closure(name: str) -> frozenset:
+    """``name`` and every library module it imports, transitively."""
+    seen, todo = set(), [name]
+    while todo:
+        current = todo.pop()
+        if current in seen:
+            continue
+        seen.add(current)
+        path = _module_file(current)
+        tree = ast.parse(path.read_text(encoding="utf-8"), filename=str(path))
+        todo.extend(_imported_names(tree, current, path.name == "__init__.py") - seen)
+    return frozenset(seen)
+
+
+def _display(path: Path) -> str:
+    try:
+        return os.path.relpath(path)
+    except ValueError:          # pragma: no cover - another drive (Windows)
+        return str(path)
+
+
+@functools.lru_cache(maxsize=None)
+def library_sources(script) -> list[str]:
+    """The library files that ``script`` imports, transitively (sorted paths, relative to the working directory).
+
+    Imports are found by walking the abstract syntax trees (:mod:`ast`) of the
+    script and of every library module it reaches, imports inside functions
+    included (a lazy import runs when the function does); importing ``a.b.c``
+    counts ``a`` and ``a.b`` too (their ``__init__`` runs).  A rule lists these as
+    inputs, so that editing a library file reruns exactly the jobs whose scripts
+    import it.  Dynamic imports (``importlib``) are not seen: the library has none.
+    """
+    script = Path(script)
+    tree = ast.parse(script.read_text(encoding="utf-8"), filename=str(script))
+    modules = set()
+    for name in _imported_names(tree, None, False):
+        modules |= _module_closure(name)
+    return sorted(_display(_module_file(name)) for name in modules)
+
+
+def check_library_inputs(rules) -> None:
+    """Raise :class:`ConfigError` naming every rule whose inputs lack the library files its script imports.
+
+    ``rules`` are Snakemake's rule objects (``workflow.rules``); a rule with a
+    ``script`` must list :func:`library_sources` of that script among its inputs.
+    """
+    missing = []
+    for rule in rules:
+        script = getattr(rule, "script", None)
+        if not script:
+            continue
+        path = Path(rule.snakefile).parent / str(script)
+        needed = set(library_sources(os.path.normpath(path)))
+        declared = {str(f) for f in rule.input if isinstance(f, str)}
+        if not needed <= declared:
+            missing.append(f"{rule.name} ({len(needed - declared)} of {len(needed)} files, e.g. "
+                           f"{sorted(needed - declared)[0]})")
+    if missing:
+        raise ConfigError("rules without the library files their scripts import among their inputs (add "
+                          "`lib=library(\"<script>\")` to input): " + "; ".join(missing))
+
+
+# ----------------------------------------------------------------------------- figure registry
 def load_figure_registry(path) -> dict:
-    """The thesis's figure list (``config/figures.yaml``): ``{tag: {number, kind, status, caption}}``."""
-    return load_yaml(path)["figures"]
+    """The thesis's figure list (``config/figures.yaml``): ``{tag: {number, kind, status, caption, ...}}``."""
+    return read_yaml(path)["figures"]
 
 
 def figure_tag(number: str) -> str:
@@ -35,20 +249,14 @@ def figure_outputs(tag: str, formats=("pdf", "png")) -> list[str]:
     return [str(Path("figures") / f"{tag}.{fmt}") for fmt in formats]
 
 
-def config_sections(config: dict, *paths: str) -> dict:
-    """The config sections (``"a/b/c"`` paths) a rule depends on.
+def diagram_sections(registry: dict, tag: str) -> list[str]:
+    """The config sections the diagram ``tag`` is drawn from (its ``options`` in the registry)."""
+    return list(registry[tag].get("options", {}).values())
 
-    Passed as the rule's ``params`` so that Snakemake re-runs the rule when one
-    of them changes (its ``params`` rerun trigger); scripts read them back from
-    ``snakemake.config``.
-    """
-    out = {}
-    for path in paths:
-        node = config
-        for key in path.split("/"):
-            node = node[key]
-        out[path] = node
-    return out
+
+def diagram_options(registry: dict, tag: str, config) -> dict:
+    """Keyword arguments of the drawing function of ``tag``: ``{argument: config value}`` per its ``options``."""
+    return {name: lookup(config, path) for name, path in registry[tag].get("options", {}).items()}
 
 
 def sweep_values(minimum: float, maximum: float, points: int) -> list[str]:

@@ -1,4 +1,8 @@
-"""Determinism: pinned BLAS threads, seeded randomness, provenance of every result."""
+"""Determinism: pinned BLAS threads and the provenance of every result.
+
+Random draws are seeded where they happen (``np.random.default_rng(seed)`` with
+``numerics/random_seed`` of the config).
+"""
 from __future__ import annotations
 
 import os
@@ -23,12 +27,6 @@ def pin_threads(n: int = 1) -> None:
         threadpool_limits(n)
     except ImportError:  # pragma: no cover - threadpoolctl is a dependency
         pass
-
-
-def rng(seed: int):
-    """The project's random generator (numpy PCG64) for ``seed``."""
-    import numpy as np
-    return np.random.default_rng(seed)
 
 
 PACKAGES = ("numpy", "scipy", "cvxpy", "clarabel", "scs", "control", "slycot",

@@ -1,70 +1,179 @@
-"""Assembly of the case-study problems from configuration (shared by workflow scripts and tests)."""
+"""Manipulator mu-synthesis (section 5.4.2): the plant of Figure 5.12 and the D-K design prototype.
+
+Apart from :mod:`lmicontrol.cases.manipulator` because it needs the mu kernels
+(:mod:`lmicontrol.analysis.mu`, :mod:`lmicontrol.synthesis.dk_iteration`): the
+pipeline reruns a job when a library module its script imports changes, and the
+H-infinity and polytopic manipulator jobs do not import these.
+
+The design itself is not in the pipeline yet; :func:`manip_mu_design` is the
+prototype measured in ``benchmarks/mu_design_results.md``.
+"""
 from __future__ import annotations
 
 import numpy as np
+import control
 
-from .models import ManipulatorParameters, TwoLinkManipulator, RTAC, RTACParameters
-from .weights import weight_from_spec
-from .interconnect import mixed_sensitivity_plant, weighted_disturbance_plant
+from ..errors import ConfigError
+from ..interconnect import weight_blocks
+from ..weights import Weight
+from . import DesignProblem, design_section, design_weights
+from .manipulator import model
 
+__all__ = ["DESIGNS", "SECTIONS", "problem", "manipulator_mu_plant", "manip_mu_problem", "fixed_q2_closed_loop",
+           "manip_mu_fixed_q2_analysis", "manip_mu_design", "MANIP_MU_OMEGA"]
 
-def design_weights(config: dict, design: str) -> dict:
-    """The weights of ``designs/<design>`` as :class:`~lmicontrol.weights.Weight` objects."""
-    return {name: weight_from_spec(spec, name) for name, spec in config["designs"][design]["weights"].items()}
+#: Design ids built here.
+DESIGNS = ("manip_mu",)
 
+#: The config sections :func:`problem` reads.
+SECTIONS = {"manip_mu": ("manipulator/parameters", "designs/manip_mu/method", "designs/manip_mu/weights")}
 
-def manipulator(config: dict) -> TwoLinkManipulator:
-    return TwoLinkManipulator(ManipulatorParameters.from_config(config["manipulator"]["parameters"]))
-
-
-def rtac(config: dict) -> RTAC:
-    return RTAC(RTACParameters.from_config(config["rtac"]["parameters"]))
-
-
-def manip_hinf_problem(config: dict):
-    """Linearized manipulator at the design q2 and the mixed-sensitivity plant of section 5.4.1."""
-    design = config["designs"]["manip_hinf"]
-    linear = manipulator(config).linearize(0.0, np.deg2rad(design["q2_deg"]))
-    w = design_weights(config, "manip_hinf")
-    plant, sizes = mixed_sensitivity_plant(linear, w["W1"], w["W2"], w["W3"])
-    return linear, plant, sizes
+def _proper_weight_blocks(weight: Weight, size: int):
+    """(A, B, C, D) of ``weight * I_size`` for a proper weight; raises ConfigError if improper."""
+    if not weight.is_proper:
+        raise ConfigError(f"manipulator_mu_plant: weight {weight.name} must be proper (5.4.5 weights are)")
+    return weight_blocks(weight, size)
 
 
-def rtac_hinf_problem(config: dict, theta_deg: float):
-    """RTAC linearized at ``theta_deg`` and the augmented plant of section 6.3 (w = F, u = N, y = [theta z])."""
-    linear = rtac(config).linearize(np.deg2rad(theta_deg))
-    w = design_weights(config, "rtac_hinf")
-    plant, sizes = weighted_disturbance_plant(linear, 1, w["W2"], w["W3"])
-    return linear, plant, sizes
+def manipulator_mu_plant(params, weights: dict, *, uncertainty_weight: str = "after_delta"):
+    """Generalized plant of Figure 5.12 for the mu-synthesis of section 5.4.2.
 
+    Linearized manipulator ``H(q2) q'' = u~`` (5.3.3)-(5.3.4) with the
+    parametric decomposition of section 5.4.1,
 
-def lft_controller_box(meta: dict):
-    """The parameter box stored with a cached LFT plant or controller (``lft_synthesis`` metadata)."""
-    from .lft import ParameterBox
-    return ParameterBox(tuple(meta["parameter_names"]), tuple(meta["parameter_lower"]),
-                        tuple(meta["parameter_upper"]))
+        H(q2) = H0 + delta1 a3 M + delta2 a4 M,   H0 = [[a1, a2], [a2, a2]],
+        M = [[2, 1], [1, 0]],  delta1 = cos q2,  delta2 = sin q2,
 
+    pulled out as two 2x2 channels with the joint *acceleration* as their
+    output: ``z_delta1 = z_delta2 = q''``, ``w_delta_i = delta_i z_delta_i`` and
 
-def scheduled_lft_controller(controller, meta: dict, scheduling):
-    """Simulator controller ``u = F_l(K, Theta(p)) y`` (4.3.6) for a cached LFT controller.
+        H0 q'' = u~ - a3 M w_delta1 - a4 M w_delta2
 
-    ``scheduling(t, x, y)`` returns the *physical* parameters ``p``; they are
-    normalized with the box stored in ``meta``.
+    (closing ``w_delta_i = delta_i q''`` gives back ``H(q2) q'' = u~``).  The
+    input-multiplicative uncertainty of Figure 3.9 is ``u~ = (I + Wu Delta) u``
+    with a 2x2 complex ``Delta``: ``z_Delta = u`` and ``u~ = u + Wu w_Delta``
+    (``Wu`` after ``Delta``, as drawn in Figure 3.9).  Performance outputs are
+    ``W1 e`` and ``W2 u`` with ``e = r - q``; the measurement is ``y = e``, so
+    ``u = K y`` is the error-feedback controller of Figure 5.12.  Every scalar
+    weight acts on both channels (diagonal weights of (5.4.5)).
+
+    Parameters
+    ----------
+    params : ManipulatorParameters
+        Table 5.1 parameters (only ``inertia_constants`` is used).
+    weights : dict
+        ``{"W1": Weight, "W2": Weight, "Wu": Weight}`` -- the weights themselves
+        (not their inverses), e.g. ``cases.design_weights(cfg, "manip_mu")``.
+        All must be proper.
+    uncertainty_weight : {"after_delta", "before_delta"}
+        Where the scalar ``Wu`` sits in ``u~ = (I + Wu Delta) u``: after ``Delta``
+        (``z_Delta = u``, ``u~ = u + Wu w_Delta``, the drawing of Figure 3.9; default) or
+        before it (``z_Delta = Wu u``, ``u~ = u + w_Delta``).  Both give the same perturbed
+        plants and the same mu (moving a scalar weight across a full block is a
+        D-scaling), but not the same *unscaled* H-infinity problem: after ``Delta``
+        the feedthrough ``z_delta <- w_Delta`` is ``Wu(inf) H0^-1`` (norm 227 with the
+        (5.4.5) weights), which no controller changes.
+
+    Returns
+    -------
+    P : control.StateSpace
+        Inputs ``[w_delta1 (2), w_delta2 (2), w_Delta (2), r (2), u (2)]``,
+        outputs ``[z_delta1 (2), z_delta2 (2), z_Delta (2), W1 e (2), W2 u (2), y (2)]``;
+        states ``[q (2), q' (2), x_W1, x_W2, x_Wu]``.
+    info : dict
+        Channel sizes (``n_delta1``, ``n_delta2``, ``n_Delta``, ``n_r``, ``n_u``,
+        ``n_z_perf``, ``n_y``, ``nmeas``, ``ncon``) and the block structures:
+        ``uncertainty_thesis`` (three complex full 2x2 blocks, the mu-Toolbox
+        treatment of 5.4.2), ``uncertainty_true`` (``delta1 I2``, ``delta2 I2``
+        real repeated scalars, treated as complex by ``analysis.mu``, and the
+        full ``Delta``), and ``rp_thesis`` / ``rp_true`` (the same plus the 2x4
+        performance block).
+
+    Notes
+    -----
+    Hand-written state-space assembly (python-control's ``interconnect`` would
+    need the algebraic loop ``q'' = H0^-1 (...)`` named signal by signal; the
+    loop is solved here in closed form with ``H0^-1``).  The delta-channels
+    have a direct feedthrough (``z_delta`` depends on ``w_delta``, ``w_Delta``
+    and ``u`` without dynamics): see docs/assumptions.md, item 31.
     """
-    from .lft import theta_matrix, scheduled_controller_matrices
-    from .simulation import ScheduledController
-    box, blocks = lft_controller_box(meta), meta["block_sizes"]
-    r = int(sum(blocks))
-    return ScheduledController(
-        lambda p: scheduled_controller_matrices(controller, theta_matrix(box.normalize(p), blocks), r),
-        scheduling=scheduling)
+    from ..analysis.mu import Block, BlockStructure
+    for key in ("W1", "W2", "Wu"):
+        if key not in weights:
+            raise ConfigError(f"manipulator_mu_plant: weights must contain W1, W2 and Wu (missing {key})")
+    a1, a2, a3, a4 = params.inertia_constants
+    H0 = np.array([[a1, a2], [a2, a2]])
+    M = np.array([[2.0, 1.0], [1.0, 0.0]])
+    H0inv = np.linalg.inv(H0)
+    if uncertainty_weight not in ("after_delta", "before_delta"):
+        raise ConfigError("manipulator_mu_plant: uncertainty_weight must be 'after_delta' or 'before_delta', "
+                          f"got {uncertainty_weight!r}")
+    after = uncertainty_weight == "after_delta"
+    A1, B1, C1, D1 = _proper_weight_blocks(weights["W1"], 2)
+    A2, B2, C2, D2 = _proper_weight_blocks(weights["W2"], 2)
+    Au, Bu, Cu, Du = _proper_weight_blocks(weights["Wu"], 2)
+    n1, n2, nu = A1.shape[0], A2.shape[0], Au.shape[0]
+    n = 4 + n1 + n2 + nu
+    i1, i2, iu = slice(4, 4 + n1), slice(4 + n1, 4 + n1 + n2), slice(4 + n1 + n2, n)
+    # input columns
+    c_d1, c_d2, c_D, c_r, c_u = (slice(0, 2), slice(2, 4), slice(4, 6), slice(6, 8), slice(8, 10))
+    # acceleration q'' = H0^-1 (u + Cu x_Wu + Du w_Delta - a3 M w_d1 - a4 M w_d2)  as (C_acc, D_acc)
+    # (or with Wu before Delta: q'' = H0^-1 (u + w_Delta - a3 M w_d1 - a4 M w_d2))
+    C_acc = np.zeros((2, n))
+    D_acc = np.zeros((2, 10))
+    D_acc[:, c_d1] = -a3 * H0inv @ M
+    D_acc[:, c_d2] = -a4 * H0inv @ M
+    D_acc[:, c_u] = H0inv
+    if after:
+        C_acc[:, iu] = H0inv @ Cu
+        D_acc[:, c_D] = H0inv @ Du
+    else:
+        D_acc[:, c_D] = H0inv
 
+    A = np.zeros((n, n))
+    B = np.zeros((n, 10))
+    A[0:2, 2:4] = np.eye(2)                         # q' = v
+    A[2:4] = C_acc                                  # v' = q''
+    B[2:4] = D_acc
+    A[i1, i1] = A1                                  # W1 driven by e = r - q
+    A[i1, 0:2] = -B1
+    B[i1, c_r] = B1
+    A[i2, i2] = A2                                  # W2 driven by u
+    B[i2, c_u] = B2
+    A[iu, iu] = Au                                  # Wu driven by w_Delta (Figure 3.9) or by u
+    B[iu, c_D if after else c_u] = Bu
 
-def frozen_lft_controller(controller, meta: dict, p):
-    """LTI controller ``F_l(K, Theta(p))`` frozen at the physical parameters ``p``."""
-    from .lft import theta_matrix, lower_lft
-    blocks = meta["block_sizes"]
-    return lower_lft(controller, theta_matrix(lft_controller_box(meta).normalize(p), blocks), int(sum(blocks)))
+    C = np.zeros((12, n))
+    D = np.zeros((12, 10))
+    C[0:2], D[0:2] = C_acc, D_acc                   # z_delta1 = q''
+    C[2:4], D[2:4] = C_acc, D_acc                   # z_delta2 = q''
+    if after:
+        D[4:6, c_u] = np.eye(2)                     # z_Delta = u
+    else:
+        C[4:6, iu] = Cu                             # z_Delta = Wu u
+        D[4:6, c_u] = Du
+    C[6:8, i1] = C1                                 # W1 e
+    C[6:8, 0:2] = -D1
+    D[6:8, c_r] = D1
+    C[8:10, i2] = C2                                # W2 u
+    D[8:10, c_u] = D2
+    C[10:12, 0:2] = -np.eye(2)                      # y = e = r - q
+    D[10:12, c_r] = np.eye(2)
+    names_in = ["w_d1_1", "w_d1_2", "w_d2_1", "w_d2_2", "w_D1", "w_D2", "r1", "r2", "u1", "u2"]
+    names_out = ["z_d1_1", "z_d1_2", "z_d2_1", "z_d2_2", "z_D1", "z_D2", "W1e1", "W1e2",
+                 "W2u1", "W2u2", "y1", "y2"]
+    P = control.ss(A, B, C, D, inputs=names_in, outputs=names_out)
+    unc_thesis = BlockStructure([Block("full", 2, 2, name="delta1"), Block("full", 2, 2, name="delta2"),
+                                 Block("full", 2, 2, name="Delta")])
+    unc_true = BlockStructure([Block("repeated", 2, 2, real=True, name="delta1"),
+                               Block("repeated", 2, 2, real=True, name="delta2"),
+                               Block("full", 2, 2, name="Delta")])
+    info = {"n_delta1": 2, "n_delta2": 2, "n_Delta": 2, "n_r": 2, "n_u": 2, "n_z_perf": 4, "n_y": 2,
+            "nmeas": 2, "ncon": 2, "n_states": n,
+            "uncertainty_thesis": unc_thesis, "uncertainty_true": unc_true,
+            "rp_thesis": unc_thesis.with_performance_block(2, 4),
+            "rp_true": unc_true.with_performance_block(2, 4)}
+    return P, info
 
 
 # ----------------------------------------------------------------------------- section 5.4.2
@@ -77,10 +186,9 @@ MANIP_MU_OMEGA = np.logspace(-3.0, 3.0, 61)
 def manip_mu_problem(config: dict, uncertainty_weight: str = "after_delta"):
     """Manipulator model, (5.4.5) weights and the generalized plant of Figure 5.12 (section 5.4.2).
 
-    ``uncertainty_weight`` is passed to :func:`~lmicontrol.interconnect.manipulator_mu_plant`.
+    ``uncertainty_weight`` is passed to :func:`manipulator_mu_plant`.
     """
-    from .interconnect import manipulator_mu_plant
-    man = manipulator(config)
+    man = model(config)
     weights = design_weights(config, "manip_mu")
     plant, info = manipulator_mu_plant(man.params, weights, uncertainty_weight=uncertainty_weight)
     return man, weights, plant, info
@@ -89,12 +197,12 @@ def manip_mu_problem(config: dict, uncertainty_weight: str = "after_delta"):
 def fixed_q2_closed_loop(closed_loop_sys, q2: float):
     """``F_U(N, diag(cos q2 I2, sin q2 I2))``: the delta-channels of the closed loop closed at ``q2``.
 
-    ``closed_loop_sys`` is ``F_l(P, K)`` of :func:`~lmicontrol.interconnect.manipulator_mu_plant`
+    ``closed_loop_sys`` is ``F_l(P, K)`` of :func:`manipulator_mu_plant`
     (inputs ``[w_delta1, w_delta2, w_Delta, r]``, outputs ``[z_delta1, z_delta2, z_Delta, W1 e, W2 u]``);
     the result has inputs ``[w_Delta, r]`` and outputs ``[z_Delta, W1 e, W2 u]`` -- the
     "actual" analysis of Figures 5.17-5.18, where only the 2x2 complex Delta remains.
     """
-    from .lft import upper_lft
+    from ..lft import upper_lft
     Theta = np.zeros((4, 4))
     Theta[0:2, 0:2] = np.cos(q2) * np.eye(2)
     Theta[2:4, 2:4] = np.sin(q2) * np.eye(2)
@@ -118,7 +226,7 @@ def manip_mu_fixed_q2_analysis(closed_loop_sys, q2_values, omega, *, worst_case:
         ``rs_frequency``, ``rp_peak``, ``rp_frequency`` and (``worst_case``) ``wc_upper``,
         ``wc_lower``, ``wc_frequency``.
     """
-    from .analysis.mu import BlockStructure, robust_stability_performance, worst_case_gain
+    from ..analysis.mu import BlockStructure, robust_stability_performance, worst_case_gain
     unc = BlockStructure.full(2, 2)
     out = []
     for q2 in np.atleast_1d(np.asarray(q2_values, float)):
@@ -151,11 +259,11 @@ def _manip_dk_iteration(P, blocks, nmeas, ncon, omega, d_order, max_iter, rtol, 
     iterate (smallest peak mu upper bound) is returned.
     """
     import time
-    from .analysis.mu import mu_frequency_response
-    from .analysis.verify import closed_loop, verify_controller
-    from .errors import SynthesisError
-    from .synthesis.dk_iteration import DKIterationRecord, DKIterationResult, fit_dscale, scale_plant
-    from .synthesis.hinf_lmi import hinfsyn_lmi
+    from ..analysis.mu import mu_frequency_response
+    from ..analysis.verify import closed_loop, verify_controller
+    from ..errors import SynthesisError
+    from ..synthesis.dk_iteration import DKIterationRecord, DKIterationResult, fit_dscale, scale_plant
+    from ..synthesis.hinf_lmi import hinfsyn_lmi
     lo, hi = (None, None) if dscale_range is None else (float(dscale_range[0]), float(dscale_range[1]))
     history, dfits, Pk, best = [], [None] * len(blocks), P, None
     termination = f"max_iter = {max_iter} reached"
@@ -246,7 +354,7 @@ def manip_mu_design(config: dict, *, omega=None, d_order: int = 2, max_iter: int
         as complex by :mod:`lmicontrol.analysis.mu`).
     uncertainty_weight : {"after_delta", "before_delta"}
         Position of ``Wu`` relative to ``Delta`` in the plant (same mu, different
-        unscaled first K-step; see :func:`~lmicontrol.interconnect.manipulator_mu_plant`).
+        unscaled first K-step; see :func:`manipulator_mu_plant`).
         Default "before_delta": with ``Wu`` after ``Delta`` the unscaled plant has a
         feedthrough of norm 227 that no controller changes, and the first (D = I) K-step
         is designed against it (mu_RP 8.5 instead of 3.4).
@@ -266,8 +374,8 @@ def manip_mu_design(config: dict, *, omega=None, d_order: int = 2, max_iter: int
         ``timings`` (seconds).
     """
     import time
-    from .analysis.mu import robust_stability_performance
-    from .synthesis.dk_iteration import dk_iteration
+    from ..analysis.mu import robust_stability_performance
+    from ..synthesis.dk_iteration import dk_iteration
     t0 = time.perf_counter()
     _, _, plant, info = manip_mu_problem(config, uncertainty_weight)
     omega = MANIP_MU_OMEGA if omega is None else np.asarray(omega, float)
@@ -295,16 +403,18 @@ def manip_mu_design(config: dict, *, omega=None, d_order: int = 2, max_iter: int
                         "total": time.perf_counter() - t0}}
 
 
-def manip_lpv_problem(config: dict):
-    """Descriptor LPV generalized plant of section 5.4.3 from the config: ``(system, nmeas, ncon)``.
+def problem(config, design_id: str = "manip_mu", uncertainty_weight: str = "after_delta") -> DesignProblem:
+    """The mu-synthesis problem of section 5.4.2: plant of Figure 5.12, block structures in ``extras``.
 
-    Pre-filtered quasi-LPV manipulator (5.4.17)-(5.4.20) with ``T`` of
-    ``manipulator/lpv``, the weights of ``designs/manip_lpv`` and the box of
-    Table 5.2 (:func:`lmicontrol.synthesis.polytopic.manipulator_polytopic_problem`).
+    ``extras`` holds the ``info`` dict of :func:`manipulator_mu_plant` (channel sizes,
+    ``uncertainty_thesis``, ``uncertainty_true``, ``rp_thesis``, ``rp_true``) and the weights.
     """
-    from .synthesis.polytopic import manipulator_polytopic_problem
-    lpv = config["manipulator"]["lpv"]
-    weights = design_weights(config, "manip_lpv")
-    bounds = [tuple(lpv["parameter_bounds"][name]) for name in ("p1", "p2", "p3")]
-    return manipulator_polytopic_problem(manipulator(config), lpv["prefilter_time_constant"], bounds,
-                                         W1=weights["W1"], W2=weights["W2"])
+    if design_id not in DESIGNS:
+        raise ConfigError(f"cases.manipulator_mu builds the designs {list(DESIGNS)}, not {design_id!r}")
+    method = design_section(config, design_id)["method"]
+    if method != "dk":
+        raise ConfigError(f"config.yaml: designs/{design_id}/method is {method!r}, but the mu plant of Figure 5.12 "
+                          "is built for the 'dk' synthesis")
+    _, weights, plant, info = manip_mu_problem(config, uncertainty_weight)
+    return DesignProblem(design=design_id, method=method, plant=plant, nmeas=info["nmeas"], ncon=info["ncon"],
+                         block_sizes=None, extras={"info": info, "weights": weights})
