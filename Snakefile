@@ -1,9 +1,12 @@
 # Reproduction pipeline of "Robust and gain-scheduled control using linear matrix inequalities".
 #   snakemake -j2            everything implemented so far
 #   snakemake -j2 fig6_2     one figure and only what it needs
-# Rules live in workflow/rules (one file per chapter), scripts in workflow/scripts.
+# Rules live in workflow/rules (common.smk, one file per case study, targets.smk), scripts in
+# workflow/scripts.  Every rule that runs a script lists the library files the script imports
+# (`lib=library("<script>")`), so that editing src/lmicontrol reruns exactly the jobs that use it.
 import os
 import sys
+from glob import glob
 from pathlib import Path
 
 from snakemake.utils import min_version, validate
@@ -11,17 +14,19 @@ from snakemake.utils import min_version, validate
 min_version("9.0")
 
 sys.path.insert(0, str(Path(workflow.basedir) / "src"))
-from lmicontrol.config import check_config  # noqa: E402
 from functools import partial  # noqa: E402
 
-from lmicontrol.pipeline import load_figure_registry, figure_outputs  # noqa: E402
-from lmicontrol.pipeline import config_sections as _config_sections, sweep_values  # noqa: E402
+from lmicontrol.config import case_checks, check_config  # noqa: E402
+from lmicontrol.pipeline import (check_library_inputs, config_sections as _config_sections,  # noqa: E402
+                                 designs_with_method as _designs_with_method, diagram_sections, figure_outputs,
+                                 figures_drawn_by as _figures_drawn_by, load_figure_registry, script_sources,
+                                 sweep_values)
 
 configfile: "config/config.yaml"
 
 
 validate(config, "config/schema.yaml")
-check_config(config)
+check_config(config, case_checks())
 
 # Environment of every job: pinned BLAS threads (multithreaded reductions are not
 # bitwise reproducible), fixed hash seed and timestamp epoch, and the library on
@@ -34,20 +39,30 @@ _job_environment.update(PYTHONHASHSEED="0", SOURCE_DATE_EPOCH="0",
                                                                  os.environ.get("PYTHONPATH")])))
 os.environ.update(_job_environment)
 
-
-# config_sections("a/b", ...): the config a rule depends on, as params (rerun trigger)
+# config_sections("a/b", ...): the config a rule depends on, as its params (rerun trigger); the script
+# sees exactly these sections (lmicontrol.pipeline.setup_script).
 config_sections = partial(_config_sections, config)
+# library("x"): the library files workflow/scripts/x.py imports, as inputs (rerun trigger).
+library = partial(script_sources, Path(workflow.basedir) / "workflow" / "scripts")
+ENV = "../envs/lmicontrol.yaml"
+
 FIGURES = load_figure_registry("config/figures.yaml")
 IMPLEMENTED_FIGURES = [tag for tag, fig in FIGURES.items() if fig["status"] == "implemented"]
-# Per-step metrics gathered into results/summary.json; each chapter's rules add to it.
+# figures_drawn_by("rule"): the figures config/figures.yaml assigns to a rule (its {fig} wildcard);
+# designs_with_method("lft"): the designs the config gives that synthesis method (its {design} wildcard).
+figures_drawn_by = partial(_figures_drawn_by, FIGURES)
+designs_with_method = partial(_designs_with_method, config)
+
+
+# Per-step metrics gathered into results/summary.json, and the tables; each case's rules add to them.
 SUMMARY_SOURCES = {}
-TABLES = []
+TABLE_SECTIONS = {}
 
 
 rule all:
     input:
         lambda wildcards: [f for tag in IMPLEMENTED_FIGURES for f in figure_outputs(tag)],
-        lambda wildcards: TABLES,
+        lambda wildcards: [f"results/tables/table{table}.md" for table in TABLE_SECTIONS],
         "results/summary.json",
         "results/reproduction_report.md",
         "results/environment.json",
@@ -55,8 +70,16 @@ rule all:
 
 
 include: "workflow/rules/common.smk"
-include: "workflow/rules/chapter5.smk"
-include: "workflow/rules/chapter6.smk"
-include: "workflow/rules/chapter7.smk"
-include: "workflow/rules/appendixB.smk"
+
+
+# One rules file per case study: every workflow/rules/*.smk except common.smk and targets.smk.
+for _rules in sorted(glob(str(Path(workflow.basedir) / "workflow" / "rules" / "*.smk"))):
+    if Path(_rules).name not in ("common.smk", "targets.smk"):
+
+        include: _rules
+
+
 include: "workflow/rules/targets.smk"
+
+
+check_library_inputs(workflow.rules)

@@ -14,12 +14,12 @@ import numpy as np
 import jsonschema
 
 from .errors import ConfigError
-from .io import read_yaml
+from .files import read_yaml
 from .weights import weight_from_spec
 
 
 def load_yaml(path) -> dict:
-    """A YAML file as a dict (:func:`lmicontrol.io.read_yaml`)."""
+    """A YAML file as a dict (:func:`lmicontrol.files.read_yaml`)."""
     return read_yaml(path)
 
 

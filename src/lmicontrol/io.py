@@ -1,94 +1,20 @@
-"""Writing results atomically: nothing half-written is ever left in ``results/``.
+"""Typed objects on disk: state-space systems, design plants and controllers (format: ``results/README.md``).
 
-Every writer writes to a temporary file in the destination folder and renames
-it into place (``os.replace`` is atomic on POSIX), so a crash or an exception
-leaves either the old file or no file.
+Built on the atomic, deterministic writers of :mod:`lmicontrol.files` (re-exported
+here): a crash or an exception leaves either the old file or no file.
 """
 from __future__ import annotations
 
-import contextlib
 import json
-import os
-import tempfile
-from pathlib import Path
 
 import numpy as np
 
+from .files import (atomic_path, read_json, read_yaml, to_jsonable, write_json, write_mat, write_npz,
+                    write_text)
 
-@contextlib.contextmanager
-def atomic_path(path, suffix: str | None = None):
-    """Yield a temporary path next to ``path``; rename it to ``path`` only on success."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=suffix or path.suffix, dir=path.parent)
-    os.close(fd)
-    try:
-        yield Path(tmp)
-        os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(FileNotFoundError):
-            os.unlink(tmp)
-        raise
-
-
-def _to_jsonable(obj):
-    if isinstance(obj, dict):
-        return {str(k): _to_jsonable(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_to_jsonable(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return _to_jsonable(obj.tolist())
-    if isinstance(obj, (np.floating,)):
-        return float(obj)
-    if isinstance(obj, (np.integer,)):
-        return int(obj)
-    if isinstance(obj, (np.bool_,)):
-        return bool(obj)
-    if isinstance(obj, float) and not np.isfinite(obj):
-        return None
-    return obj
-
-
-def write_json(path, data) -> None:
-    """Write ``data`` as sorted, indented JSON (deterministic bytes)."""
-    with atomic_path(path) as tmp:
-        tmp.write_text(json.dumps(_to_jsonable(data), indent=2, sort_keys=True) + "\n", encoding="utf-8")
-
-
-def read_json(path):
-    return json.loads(Path(path).read_text(encoding="utf-8"))
-
-
-def read_yaml(path):
-    """A YAML file (``yaml.safe_load``), e.g. ``config/figures.yaml``."""
-    import yaml
-    with open(path, encoding="utf-8") as fh:
-        return yaml.safe_load(fh)
-
-
-def write_text(path, text: str) -> None:
-    with atomic_path(path) as tmp:
-        tmp.write_text(text, encoding="utf-8")
-
-
-def write_npz(path, **arrays) -> None:
-    """``numpy.savez`` (uncompressed, deterministic) to ``path`` atomically."""
-    with atomic_path(path, suffix=".npz") as tmp:
-        with open(tmp, "wb") as fh:
-            np.savez(fh, **arrays)
-
-
-def write_mat(path, data: dict) -> None:
-    """MATLAB/Octave ``.mat`` file (scipy.io.savemat) written atomically."""
-    from scipy.io import savemat
-    with atomic_path(path, suffix=".mat") as tmp:
-        savemat(tmp, data)
-        # scipy stamps the 116-byte descriptive header with the current time;
-        # overwrite it with a fixed text so that two runs give identical bytes.
-        raw = bytearray(tmp.read_bytes())
-        header = b"MATLAB 5.0 MAT-file, written by lmicontrol"
-        raw[:116] = header.ljust(116, b" ")
-        tmp.write_bytes(bytes(raw))
+__all__ = ["atomic_path", "read_json", "read_yaml", "write_json", "write_mat", "write_npz", "write_text",
+           "write_statespace", "read_statespace", "write_affine_system", "read_affine_system", "write_plant",
+           "write_controller", "read_controller", "controller_kind"]
 
 
 def write_statespace(path, sys, **metadata) -> None:
@@ -103,7 +29,7 @@ def write_statespace(path, sys, **metadata) -> None:
             meta.setdefault(attr, list(labels))
     write_npz(path, A=np.asarray(sys.A, float), B=np.asarray(sys.B, float),
               C=np.asarray(sys.C, float), D=np.asarray(sys.D, float),
-              metadata=np.array(json.dumps(_to_jsonable(meta), sort_keys=True)))
+              metadata=np.array(json.dumps(to_jsonable(meta), sort_keys=True)))
 
 
 def read_statespace(path):
@@ -126,7 +52,7 @@ def write_affine_system(path, system, **metadata) -> None:
                 parameter_lower=list(system.box.lower), parameter_upper=list(system.box.upper))
     write_npz(path, system_matrix=system.system_matrix, system_terms=np.stack(system.system_terms),
               descriptor=system.descriptor, descriptor_terms=np.stack(system.descriptor_terms),
-              metadata=np.array(json.dumps(_to_jsonable(meta), sort_keys=True)))
+              metadata=np.array(json.dumps(to_jsonable(meta), sort_keys=True)))
 
 
 def read_affine_system(path):
@@ -169,7 +95,7 @@ def write_controller(path, controller, mat_path=None) -> None:
         write_statespace(path, controller.system, **controller.metadata)
     elif controller.kind == "polytopic":
         write_npz(path, **controller.arrays(),
-                  metadata=np.array(json.dumps(_to_jsonable(controller.metadata), sort_keys=True)))
+                  metadata=np.array(json.dumps(to_jsonable(controller.metadata), sort_keys=True)))
     else:
         raise ValueError(f"write_controller: unknown controller kind {controller.kind!r}")
     if mat_path is not None:

@@ -22,12 +22,12 @@ import os
 from pathlib import Path
 
 from .errors import ConfigError, UndeclaredConfigError
-from .io import read_yaml
+from .files import read_yaml
 from .reproducibility import pin_threads
 
 __all__ = ["ConfigView", "declared_config", "setup_script", "config_sections", "lookup", "library_sources",
-           "check_library_inputs", "load_figure_registry", "figure_tag", "figure_outputs", "diagram_options",
-           "diagram_sections", "sweep_values"]
+           "script_sources", "check_library_inputs", "load_figure_registry", "figures_drawn_by", "designs_with_method",
+           "figure_tag", "figure_outputs", "diagram_options", "diagram_sections", "sweep_values"]
 
 #: The library package whose modules :func:`library_sources` follows.
 PACKAGE = "lmicontrol"
@@ -212,6 +212,11 @@ def library_sources(script) -> list[str]:
     return sorted(_display(_module_file(name)) for name in modules)
 
 
+def script_sources(scripts_dir, name: str) -> list[str]:
+    """:func:`library_sources` of the workflow script ``<scripts_dir>/<name>.py`` (the Snakefile's ``library``)."""
+    return library_sources(Path(scripts_dir) / f"{name}.py")
+
+
 def check_library_inputs(rules) -> None:
     """Raise :class:`ConfigError` naming every rule whose inputs lack the library files its script imports.
 
@@ -240,6 +245,22 @@ def load_figure_registry(path) -> dict:
     return read_yaml(path)["figures"]
 
 
+def _pattern(names) -> str:
+    """A wildcard constraint matching exactly ``names`` (and nothing if there are none)."""
+    return "|".join(names) if names else "(?!)"
+
+
+def figures_drawn_by(figures: dict, rule_name: str) -> str:
+    """Wildcard pattern of the implemented figures whose registry entry names ``rule_name`` as ``rule``."""
+    return _pattern([tag for tag, fig in figures.items()
+                     if fig["status"] == "implemented" and fig.get("rule") == rule_name])
+
+
+def designs_with_method(config, method: str) -> str:
+    """Wildcard pattern of the designs whose config says ``method: <method>`` (``designs/<id>/method``)."""
+    return _pattern([design for design, spec in config["designs"].items() if spec["method"] == method])
+
+
 def figure_tag(number: str) -> str:
     """``'5.20' -> 'fig5_20'``, ``'B.1' -> 'figB_1'``."""
     return "fig" + number.replace(".", "_")
@@ -249,14 +270,18 @@ def figure_outputs(tag: str, formats=("pdf", "png")) -> list[str]:
     return [str(Path("figures") / f"{tag}.{fmt}") for fmt in formats]
 
 
-def diagram_sections(registry: dict, tag: str) -> list[str]:
-    """The config sections the diagram ``tag`` is drawn from (its ``options`` in the registry)."""
-    return list(registry[tag].get("options", {}).values())
+def diagram_sections(figure: dict) -> list[str]:
+    """The config sections a diagram is drawn from: the paths of its ``options`` (registry entry ``figure``)."""
+    return list(figure.get("options", {}).values())
 
 
-def diagram_options(registry: dict, tag: str, config) -> dict:
-    """Keyword arguments of the drawing function of ``tag``: ``{argument: config value}`` per its ``options``."""
-    return {name: lookup(config, path) for name, path in registry[tag].get("options", {}).items()}
+def diagram_options(figure: dict, config) -> dict:
+    """Keyword arguments of a diagram's drawing function: ``{argument: config value}`` per its ``options``.
+
+    ``figure`` is the diagram's entry of ``config/figures.yaml``, e.g.
+    ``options: {q2_deg: designs/manip_hinf/q2_deg}``.
+    """
+    return {name: lookup(config, path) for name, path in figure.get("options", {}).items()}
 
 
 def sweep_values(minimum: float, maximum: float, points: int) -> list[str]:

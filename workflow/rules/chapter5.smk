@@ -1,38 +1,11 @@
-# Chapter 5: two-link robot manipulator.
+# Chapter 5: two-link manipulator (lmicontrol.cases.manipulator).
+from lmicontrol.cases import manipulator  # noqa: E402
 
-TABLES += ["results/tables/table5_1.md", "results/tables/table5_2.md"]
-
-
-rule table5_1:
-    output:
-        "results/tables/table5_1.md",
-    params:
-        config=config_sections("manipulator/parameters"),
-        table="5.1",
-    log:
-        "logs/table5_1.log",
-    conda:
-        "../envs/lmicontrol.yaml"
-    script:
-        "../scripts/tables.py"
-
-
-rule table5_2:
-    output:
-        "results/tables/table5_2.md",
-    params:
-        config=config_sections("manipulator/lpv/parameter_bounds"),
-        table="5.2",
-    log:
-        "logs/table5_2.log",
-    conda:
-        "../envs/lmicontrol.yaml"
-    script:
-        "../scripts/tables.py"
+TABLE_SECTIONS.update({"5_1": ["manipulator/parameters"], "5_2": ["manipulator/lpv/parameter_bounds"]})
 
 
 # ---------------------------------------------------------------------------
-# 5.4.1 Mixed-sensitivity H-infinity design (design id manip_hinf)
+# 5.4.1 Mixed-sensitivity H-infinity design (design id manip_hinf, method hinf_lmi)
 # ---------------------------------------------------------------------------
 # Headline numbers of this design go to results/summary.json once its figures are implemented.
 if "fig5_4" in IMPLEMENTED_FIGURES:
@@ -44,108 +17,124 @@ if "fig5_4" in IMPLEMENTED_FIGURES:
 
 
 rule manip_hinf_plant:
+    input:
+        lib=library("manip_hinf_plant"),
     output:
         plant="results/manip_hinf/plant.npz",
         linear="results/manip_hinf/linear_plant.npz",
     params:
-        config=config_sections("manipulator/parameters", "designs/manip_hinf"),
+        config=config_sections(*manipulator.SECTIONS["manip_hinf"]),
     log:
         "logs/manip_hinf/plant.log",
     conda:
-        "../envs/lmicontrol.yaml"
+        ENV
     script:
         "../scripts/manip_hinf_plant.py"
 
 
 rule manip_hinf_linear_analysis:
     input:
+        lib=library("manip_linear_analysis"),
         controller="results/manip_hinf/controller.npz",
     output:
         traces="results/manip_hinf/linear_steps.npz",
         metrics="results/manip_hinf/linear_metrics.json",
     params:
-        config=config_sections("manipulator/parameters", "designs/manip_hinf"),
+        config=config_sections("manipulator/parameters", "designs/manip_hinf/q2_deg", "designs/manip_hinf/analysis"),
     log:
         "logs/manip_hinf/linear_analysis.log",
     conda:
-        "../envs/lmicontrol.yaml"
+        ENV
     script:
         "../scripts/manip_linear_analysis.py"
 
 
 rule manip_hinf_nonlinear:
     input:
+        lib=library("manip_nonlinear_sim"),
         controller="results/manip_hinf/controller.npz",
     output:
         traces="results/manip_hinf/nonlinear_sim.npz",
         metrics="results/manip_hinf/nonlinear_metrics.json",
     params:
-        config=config_sections("manipulator/parameters"),
-        settings=lambda wildcards: config["designs"]["manip_hinf"]["nonlinear"],
+        design="manip_hinf",
+        config=config_sections("manipulator/parameters", "designs/manip_hinf/nonlinear"),
     log:
         "logs/manip_hinf/nonlinear.log",
     conda:
-        "../envs/lmicontrol.yaml"
+        ENV
     script:
         "../scripts/manip_nonlinear_sim.py"
 
 
 rule plot_manip_hinf_frequency:
     input:
+        lib=library("manip_hinf_frequency_figures"),
         linear="results/manip_hinf/linear_plant.npz",
         controller="results/manip_hinf/controller.npz",
     output:
         "figures/{fig}.pdf",
         "figures/{fig}.png",
     wildcard_constraints:
-        fig="fig5_4|fig5_5|fig5_6|fig5_9|fig5_10",
+        fig=figures_drawn_by("plot_manip_hinf_frequency"),
     params:
-        config=config_sections("manipulator/parameters", "designs/manip_hinf", "plots"),
+        config=config_sections("manipulator/parameters", "designs/manip_hinf/q2_deg", "designs/manip_hinf/weights",
+                               "designs/manip_hinf/analysis", "plots"),
     log:
         "logs/{fig}.log",
     conda:
-        "../envs/lmicontrol.yaml"
+        ENV
     script:
         "../scripts/manip_hinf_frequency_figures.py"
 
 
 rule plot_manip_hinf_steps:
     input:
+        lib=library("manip_step_figures"),
         traces="results/manip_hinf/linear_steps.npz",
     output:
         "figures/{fig}.pdf",
         "figures/{fig}.png",
     wildcard_constraints:
-        fig="fig5_7|fig5_8",
+        fig=figures_drawn_by("plot_manip_hinf_steps"),
     params:
-        config=config_sections("plots"),
+        config=config_sections("plots/dpi"),
     log:
         "logs/{fig}.log",
     conda:
-        "../envs/lmicontrol.yaml"
+        ENV
     script:
         "../scripts/manip_step_figures.py"
 
 
-rule plot_fig5_11:
+# Nonlinear simulations of the manipulator with an LTI controller: traces and title per figure.
+MANIP_NONLINEAR_FIGURES = {
+    "fig5_11": ("results/manip_hinf/nonlinear_sim.npz", "Nonlinear simulation with the H-infinity controller"),
+}
+
+
+rule plot_manip_nonlinear:
     input:
-        traces="results/manip_hinf/nonlinear_sim.npz",
+        lib=library("manip_nonlinear_figure"),
+        traces=lambda wildcards: MANIP_NONLINEAR_FIGURES[wildcards.fig][0],
     output:
-        pdf="figures/fig5_11.pdf",
-        png="figures/fig5_11.png",
+        pdf="figures/{fig}.pdf",
+        png="figures/{fig}.png",
+    wildcard_constraints:
+        fig=figures_drawn_by("plot_manip_nonlinear"),
     params:
-        config=config_sections("plots"),
-        title="Nonlinear simulation with the H-infinity controller",
+        config=config_sections("plots/dpi"),
+        title=lambda wildcards: MANIP_NONLINEAR_FIGURES[wildcards.fig][1],
     log:
-        "logs/fig5_11.log",
+        "logs/{fig}.log",
     conda:
-        "../envs/lmicontrol.yaml"
+        ENV
     script:
         "../scripts/manip_nonlinear_figure.py"
 
 
 # ---------------------------------------------------------------------------
-# 5.4.3 Polytopic gain-scheduled design (design id manip_lpv)
+# 5.4.3 Polytopic gain-scheduled design (design id manip_lpv, method polytopic)
 # ---------------------------------------------------------------------------
 if "fig5_25" in IMPLEMENTED_FIGURES:
     SUMMARY_SOURCES.update(
@@ -156,20 +145,23 @@ if "fig5_25" in IMPLEMENTED_FIGURES:
 
 
 rule manip_lpv_plant:
+    input:
+        lib=library("manip_lpv_plant"),
     output:
         plant="results/manip_lpv/plant.npz",
     params:
-        config=config_sections("manipulator/parameters", "manipulator/lpv", "designs/manip_lpv/weights"),
+        config=config_sections(*manipulator.SECTIONS["manip_lpv"]),
     log:
         "logs/manip_lpv/plant.log",
     conda:
-        "../envs/lmicontrol.yaml"
+        ENV
     script:
         "../scripts/manip_lpv_plant.py"
 
 
 rule manip_lpv_simulation:
     input:
+        lib=library("manip_lpv_simulation"),
         controller="results/manip_lpv/controller.npz",
     output:
         traces="results/manip_lpv/{run}.npz",
@@ -177,164 +169,57 @@ rule manip_lpv_simulation:
     wildcard_constraints:
         run="lpv_step|nonlinear",
     params:
-        mode=lambda wildcards: wildcards.run,
-        settings=lambda wildcards: config["designs"]["manip_lpv"][wildcards.run],
-        config=config_sections("manipulator/parameters", "manipulator/lpv"),
+        config=config_sections("manipulator/parameters", "manipulator/lpv/prefilter_time_constant",
+                               "manipulator/lpv/spiral", "designs/manip_lpv/{run}"),
     log:
         "logs/manip_lpv/{run}.log",
     conda:
-        "../envs/lmicontrol.yaml"
+        ENV
     script:
         "../scripts/manip_lpv_simulation.py"
 
 
 rule plot_fig5_24:
+    input:
+        lib=library("fig5_24"),
     output:
         pdf="figures/fig5_24.pdf",
         png="figures/fig5_24.png",
     params:
-        config=config_sections("manipulator/lpv", "plots"),
+        config=config_sections("manipulator/lpv/spiral", "manipulator/lpv/parameter_bounds", "plots/dpi"),
     log:
         "logs/fig5_24.log",
     conda:
-        "../envs/lmicontrol.yaml"
+        ENV
     script:
         "../scripts/fig5_24.py"
 
 
-rule plot_fig5_25:
+# The polytopic gain-scheduled loop: traces and title per figure.
+MANIP_LPV_FIGURES = {
+    "fig5_25": ("results/manip_lpv/lpv_step.npz",
+                "Gain-scheduled controller, LPV loop: step (0.01, 0.01) rad,\np(t) on the spiral of Figure 5.24"),
+    "fig5_26": ("results/manip_lpv/nonlinear.npz",
+                "Nonlinear simulation with the gain-scheduled controller:\n(0, 0) to (30, 60) deg"),
+}
+
+
+rule plot_manip_lpv:
     input:
-        traces="results/manip_lpv/lpv_step.npz",
+        lib=library("manip_lpv_figures"),
+        traces=lambda wildcards: MANIP_LPV_FIGURES[wildcards.fig][0],
     output:
-        pdf="figures/fig5_25.pdf",
-        png="figures/fig5_25.png",
+        pdf="figures/{fig}.pdf",
+        png="figures/{fig}.png",
+    wildcard_constraints:
+        fig=figures_drawn_by("plot_manip_lpv"),
     params:
-        config=config_sections("plots"),
-        title="Gain-scheduled controller, LPV loop: step (0.01, 0.01) rad,\np(t) on the spiral of Figure 5.24",
+        config=config_sections("plots/dpi"),
+        title=lambda wildcards: MANIP_LPV_FIGURES[wildcards.fig][1],
         log_time=False,
     log:
-        "logs/fig5_25.log",
+        "logs/{fig}.log",
     conda:
-        "../envs/lmicontrol.yaml"
+        ENV
     script:
         "../scripts/manip_lpv_figures.py"
-
-
-rule plot_fig5_26:
-    input:
-        traces="results/manip_lpv/nonlinear.npz",
-    output:
-        pdf="figures/fig5_26.pdf",
-        png="figures/fig5_26.png",
-    params:
-        config=config_sections("plots"),
-        title="Nonlinear simulation with the gain-scheduled controller:\n(0, 0) to (30, 60) deg",
-        log_time=False,
-    log:
-        "logs/fig5_26.log",
-    conda:
-        "../envs/lmicontrol.yaml"
-    script:
-        "../scripts/manip_lpv_figures.py"
-
-
-# ---------------------------------------------------------------------------
-# Block diagrams and sketches (figures of kind "diagram"), drawn by lmicontrol.diagrams
-# ---------------------------------------------------------------------------
-
-rule diagram_fig5_1:
-    output:
-        pdf="figures/fig5_1.pdf",
-        png="figures/fig5_1.png",
-    params:
-        config=config_sections("manipulator/parameters", "plots"),
-    log:
-        "logs/fig5_1.log",
-    conda:
-        "../envs/lmicontrol.yaml"
-    script:
-        "../scripts/diagram_fig5_1.py"
-
-
-rule diagram_fig5_2:
-    output:
-        pdf="figures/fig5_2.pdf",
-        png="figures/fig5_2.png",
-    params:
-        config=config_sections("designs/manip_hinf/q2_deg", "plots"),
-    log:
-        "logs/fig5_2.log",
-    conda:
-        "../envs/lmicontrol.yaml"
-    script:
-        "../scripts/diagram_fig5_2.py"
-
-
-rule diagram_fig5_3:
-    output:
-        pdf="figures/fig5_3.pdf",
-        png="figures/fig5_3.png",
-    params:
-        config=config_sections("plots"),
-    log:
-        "logs/fig5_3.log",
-    conda:
-        "../envs/lmicontrol.yaml"
-    script:
-        "../scripts/diagram_fig5_3.py"
-
-
-rule diagram_fig5_12:
-    output:
-        pdf="figures/fig5_12.pdf",
-        png="figures/fig5_12.png",
-    params:
-        config=config_sections("plots"),
-    log:
-        "logs/fig5_12.log",
-    conda:
-        "../envs/lmicontrol.yaml"
-    script:
-        "../scripts/diagram_fig5_12.py"
-
-
-rule diagram_fig5_21:
-    output:
-        pdf="figures/fig5_21.pdf",
-        png="figures/fig5_21.png",
-    params:
-        config=config_sections("manipulator/lpv/prefilter_time_constant", "plots"),
-    log:
-        "logs/fig5_21.log",
-    conda:
-        "../envs/lmicontrol.yaml"
-    script:
-        "../scripts/diagram_fig5_21.py"
-
-
-rule diagram_fig5_22:
-    output:
-        pdf="figures/fig5_22.pdf",
-        png="figures/fig5_22.png",
-    params:
-        config=config_sections("manipulator/lpv/prefilter_time_constant", "plots"),
-    log:
-        "logs/fig5_22.log",
-    conda:
-        "../envs/lmicontrol.yaml"
-    script:
-        "../scripts/diagram_fig5_22.py"
-
-
-rule diagram_fig5_23:
-    output:
-        pdf="figures/fig5_23.pdf",
-        png="figures/fig5_23.png",
-    params:
-        config=config_sections("manipulator/lpv/parameter_bounds", "manipulator/lpv/prefilter_time_constant", "plots"),
-    log:
-        "logs/fig5_23.log",
-    conda:
-        "../envs/lmicontrol.yaml"
-    script:
-        "../scripts/diagram_fig5_23.py"

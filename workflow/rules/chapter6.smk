@@ -1,69 +1,61 @@
-# Chapter 6: RTAC benchmark.
+# Chapter 6: RTAC benchmark (lmicontrol.cases.rtac).
+from lmicontrol.cases import rtac  # noqa: E402
 
-TABLES += ["results/tables/table6_1.md", "results/tables/table6_2.md"]
+TABLE_SECTIONS.update({"6_1": ["rtac/parameters"], "6_2": ["rtac/gs_parameter_bounds"]})
 SUMMARY_SOURCES["fig6_2"] = "results/rtac/open_loop_metrics.json"
 
 
-rule table6_1:
-    output:
-        "results/tables/table6_1.md",
-    params:
-        config=config_sections("rtac/parameters"),
-        table="6.1",
-    log:
-        "logs/table6_1.log",
-    conda:
-        "../envs/lmicontrol.yaml"
-    script:
-        "../scripts/tables.py"
-
-
-rule table6_2:
-    output:
-        "results/tables/table6_2.md",
-    params:
-        config=config_sections("rtac/gs_parameter_bounds"),
-        table="6.2",
-    log:
-        "logs/table6_2.log",
-    conda:
-        "../envs/lmicontrol.yaml"
-    script:
-        "../scripts/tables.py"
-
-
 rule rtac_linearize_open_loop:
+    input:
+        lib=library("rtac_linearize"),
     output:
         plant="results/rtac/open_loop_plant.npz",
     params:
-        config=config_sections("rtac/parameters", "rtac/open_loop_sigma"),
+        config=config_sections("rtac/parameters", "rtac/open_loop_sigma/theta_deg"),
     log:
         "logs/rtac_linearize_open_loop.log",
     conda:
-        "../envs/lmicontrol.yaml"
+        ENV
     script:
         "../scripts/rtac_linearize.py"
 
 
+rule rtac_open_loop_analysis:
+    input:
+        lib=library("rtac_open_loop_analysis"),
+        plant="results/rtac/open_loop_plant.npz",
+    output:
+        sigma="results/rtac/open_loop_sigma.npz",
+        metrics="results/rtac/open_loop_metrics.json",
+    params:
+        config=config_sections("rtac/parameters", "rtac/open_loop_sigma/omega_range", "plots/frequency_points"),
+    log:
+        "logs/rtac/open_loop_analysis.log",
+    conda:
+        ENV
+    script:
+        "../scripts/rtac_open_loop_analysis.py"
+
+
 rule plot_fig6_2:
     input:
-        plant="results/rtac/open_loop_plant.npz",
+        lib=library("fig6_2"),
+        sigma="results/rtac/open_loop_sigma.npz",
     output:
         pdf="figures/fig6_2.pdf",
         png="figures/fig6_2.png",
-        metrics="results/rtac/open_loop_metrics.json",
     params:
-        config=config_sections("rtac", "plots"),
+        config=config_sections("plots/dpi"),
     log:
         "logs/fig6_2.log",
     conda:
-        "../envs/lmicontrol.yaml"
+        ENV
     script:
         "../scripts/fig6_2.py"
 
 
 # ---------------------------------------------------------------------------
-# 6.3 H-infinity design at a fixed angle (design id rtac_hinf)
+# 6.3 H-infinity design at a fixed angle (design id rtac_hinf, method hinf_lmi)
 # ---------------------------------------------------------------------------
 # Headline numbers of this design go to results/summary.json once its figures are implemented.
 if "fig6_5" in IMPLEMENTED_FIGURES:
@@ -79,22 +71,24 @@ RTAC_SWEEP_ANGLES = sweep_values(RTAC_SWEEP["theta_min_deg"], RTAC_SWEEP["theta_
 
 
 rule rtac_hinf_plant:
+    input:
+        lib=library("rtac_hinf_plant"),
     output:
         plant="results/rtac_hinf/plant.npz",
         linear="results/rtac_hinf/linear_plant.npz",
     params:
-        config=config_sections("rtac/parameters", "designs/rtac_hinf"),
-        theta_deg=config["designs"]["rtac_hinf"]["theta_deg"],
+        config=config_sections(*rtac.SECTIONS["rtac_hinf"]),
     log:
         "logs/rtac_hinf/plant.log",
     conda:
-        "../envs/lmicontrol.yaml"
+        ENV
     script:
         "../scripts/rtac_hinf_plant.py"
 
 
 rule rtac_hinf_impulse:
     input:
+        lib=library("rtac_impulse"),
         linear="results/rtac_hinf/linear_plant.npz",
         controller="results/rtac_hinf/controller.npz",
     output:
@@ -105,23 +99,26 @@ rule rtac_hinf_impulse:
     log:
         "logs/rtac_hinf/impulse.log",
     conda:
-        "../envs/lmicontrol.yaml"
+        ENV
     script:
         "../scripts/rtac_impulse.py"
 
 
 # Scatter: one synthesis per angle (parallel with -j2 or on a cluster) ...
 rule rtac_hinf_gamma_point:
+    input:
+        lib=library("rtac_gamma_point"),
     output:
         "results/rtac_hinf/gamma_sweep/theta_{theta}.json",
     wildcard_constraints:
         theta=r"[+-]\d{3}\.\d{3}",
     params:
-        config=config_sections("rtac/parameters", "designs/rtac_hinf"),
+        config=config_sections("rtac/parameters", "designs/rtac_hinf/method", "designs/rtac_hinf/weights",
+                               "designs/rtac_hinf/synthesis"),
     log:
         "logs/rtac_hinf/gamma_sweep/theta_{theta}.log",
     conda:
-        "../envs/lmicontrol.yaml"
+        ENV
     script:
         "../scripts/rtac_gamma_point.py"
 
@@ -129,69 +126,73 @@ rule rtac_hinf_gamma_point:
 # ... gather.
 rule rtac_hinf_gamma_sweep:
     input:
-        expand("results/rtac_hinf/gamma_sweep/theta_{theta}.json", theta=RTAC_SWEEP_ANGLES),
+        lib=library("gather_gamma_sweep"),
+        points=expand("results/rtac_hinf/gamma_sweep/theta_{theta}.json", theta=RTAC_SWEEP_ANGLES),
     output:
         "results/rtac_hinf/gamma_sweep.json",
     log:
         "logs/rtac_hinf/gamma_sweep.log",
     conda:
-        "../envs/lmicontrol.yaml"
+        ENV
     script:
         "../scripts/gather_gamma_sweep.py"
 
 
 rule plot_fig6_5:
     input:
+        lib=library("fig6_5"),
         linear="results/rtac_hinf/linear_plant.npz",
         controller="results/rtac_hinf/controller.npz",
     output:
         pdf="figures/fig6_5.pdf",
         png="figures/fig6_5.png",
     params:
-        config=config_sections("designs/rtac_hinf", "plots"),
+        config=config_sections("designs/rtac_hinf/weights", "designs/rtac_hinf/analysis", "plots"),
     log:
         "logs/fig6_5.log",
     conda:
-        "../envs/lmicontrol.yaml"
+        ENV
     script:
         "../scripts/fig6_5.py"
 
 
 rule plot_fig6_6:
     input:
+        lib=library("fig6_6"),
         traces="results/rtac_hinf/impulse.npz",
     output:
         pdf="figures/fig6_6.pdf",
         png="figures/fig6_6.png",
     params:
-        config=config_sections("plots"),
+        config=config_sections("plots/dpi"),
     log:
         "logs/fig6_6.log",
     conda:
-        "../envs/lmicontrol.yaml"
+        ENV
     script:
         "../scripts/fig6_6.py"
 
 
 rule plot_fig6_7:
     input:
+        lib=library("fig6_7"),
         sweep="results/rtac_hinf/gamma_sweep.json",
         design="results/rtac_hinf/synthesis.json",
     output:
         pdf="figures/fig6_7.pdf",
         png="figures/fig6_7.png",
     params:
-        config=config_sections("designs/rtac_hinf", "plots"),
+        config=config_sections("designs/rtac_hinf/theta_deg", "plots/dpi"),
     log:
         "logs/fig6_7.log",
     conda:
-        "../envs/lmicontrol.yaml"
+        ENV
     script:
         "../scripts/fig6_7.py"
 
 
 # ---------------------------------------------------------------------------
-# 6.4 LFT gain-scheduled design (design id rtac_gs)
+# 6.4 LFT gain-scheduled design (design id rtac_gs, method lft)
 # ---------------------------------------------------------------------------
 if "fig6_11" in IMPLEMENTED_FIGURES:
     SUMMARY_SOURCES.update(
@@ -202,21 +203,23 @@ RTAC_GS_RUNS = list(config["designs"]["rtac_gs"]["simulations"])
 
 
 rule rtac_gs_plant:
+    input:
+        lib=library("rtac_gs_plant"),
     output:
         plant="results/rtac_gs/plant.npz",
     params:
-        config=config_sections("rtac/parameters", "rtac/gs_parameter_bounds", "designs/rtac_gs/weights",
-                               "designs/rtac_gs/noise"),
+        config=config_sections(*rtac.SECTIONS["rtac_gs"]),
     log:
         "logs/rtac_gs/plant.log",
     conda:
-        "../envs/lmicontrol.yaml"
+        ENV
     script:
         "../scripts/rtac_gs_plant.py"
 
 
 rule rtac_gs_simulation:
     input:
+        lib=library("rtac_gs_simulation"),
         controller="results/rtac_gs/controller.npz",
     output:
         traces="results/rtac_gs/simulation_{run}.npz",
@@ -224,18 +227,19 @@ rule rtac_gs_simulation:
     wildcard_constraints:
         run="|".join(RTAC_GS_RUNS),
     params:
-        config=config_sections("rtac/parameters", "designs/rtac_gs"),
+        config=config_sections("rtac/parameters", "designs/rtac_gs/simulations/{run}", "designs/rtac_gs/integration"),
     log:
         "logs/rtac_gs/simulation_{run}.log",
     conda:
-        "../envs/lmicontrol.yaml"
+        ENV
     script:
         "../scripts/rtac_gs_simulation.py"
 
 
 rule rtac_gs_simulation_metrics:
     input:
-        expand("results/rtac_gs/simulation_{run}.json", run=RTAC_GS_RUNS),
+        lib=library("gather_runs"),
+        runs=expand("results/rtac_gs/simulation_{run}.json", run=RTAC_GS_RUNS),
     output:
         "results/rtac_gs/simulation_metrics.json",
     params:
@@ -243,136 +247,67 @@ rule rtac_gs_simulation_metrics:
     log:
         "logs/rtac_gs/simulation_metrics.log",
     conda:
-        "../envs/lmicontrol.yaml"
+        ENV
     script:
         "../scripts/gather_runs.py"
 
 
 rule plot_fig6_10:
     input:
-        plant="results/rtac_gs/plant.npz",
+        lib=library("fig6_10"),
         controller="results/rtac_gs/controller.npz",
     output:
         pdf="figures/fig6_10.pdf",
         png="figures/fig6_10.png",
     params:
-        config=config_sections("rtac/parameters", "designs/rtac_gs", "plots"),
+        config=config_sections("rtac/parameters", "designs/rtac_gs/weights", "designs/rtac_gs/frozen_theta_deg",
+                               "designs/rtac_gs/omega_range", "plots"),
     log:
         "logs/fig6_10.log",
     conda:
-        "../envs/lmicontrol.yaml"
+        ENV
     script:
         "../scripts/fig6_10.py"
 
 
+# Nonlinear responses with the gain-scheduled controller: the simulation run per figure.
+RTAC_GS_RESPONSE_RUNS = {"fig6_11": "sin_2pi", "fig6_12": "sin_12", "fig6_14": "impulse",   # theta, z, N
+                         "fig6_13": "sin_12", "fig6_15": "impulse"}                       # p2
+
+
 rule plot_rtac_gs_response:
     input:
-        traces=lambda wildcards: {"fig6_11": "results/rtac_gs/simulation_sin_2pi.npz",
-                                  "fig6_12": "results/rtac_gs/simulation_sin_12.npz",
-                                  "fig6_14": "results/rtac_gs/simulation_impulse.npz"}[wildcards.fig],
+        lib=library("rtac_gs_response_figure"),
+        traces=lambda wildcards: f"results/rtac_gs/simulation_{RTAC_GS_RESPONSE_RUNS[wildcards.fig]}.npz",
     output:
         "figures/{fig}.pdf",
         "figures/{fig}.png",
     wildcard_constraints:
-        fig="fig6_11|fig6_12|fig6_14",
+        fig=figures_drawn_by("plot_rtac_gs_response"),
     params:
-        config=config_sections("plots"),
+        config=config_sections("plots/dpi"),
     log:
         "logs/{fig}.log",
     conda:
-        "../envs/lmicontrol.yaml"
+        ENV
     script:
         "../scripts/rtac_gs_response_figure.py"
 
 
 rule plot_rtac_gs_parameter:
     input:
-        traces=lambda wildcards: {"fig6_13": "results/rtac_gs/simulation_sin_12.npz",
-                                  "fig6_15": "results/rtac_gs/simulation_impulse.npz"}[wildcards.fig],
+        lib=library("rtac_gs_parameter_figure"),
+        traces=lambda wildcards: f"results/rtac_gs/simulation_{RTAC_GS_RESPONSE_RUNS[wildcards.fig]}.npz",
     output:
         "figures/{fig}.pdf",
         "figures/{fig}.png",
     wildcard_constraints:
-        fig="fig6_13|fig6_15",
+        fig=figures_drawn_by("plot_rtac_gs_parameter"),
     params:
-        config=config_sections("plots", "rtac/gs_parameter_bounds"),
+        config=config_sections("plots/dpi"),
     log:
         "logs/{fig}.log",
     conda:
-        "../envs/lmicontrol.yaml"
+        ENV
     script:
         "../scripts/rtac_gs_parameter_figure.py"
-
-
-# ---------------------------------------------------------------------------
-# Block diagrams and sketches (figures of kind "diagram"), drawn by lmicontrol.diagrams
-# ---------------------------------------------------------------------------
-
-rule diagram_fig6_1:
-    output:
-        pdf="figures/fig6_1.pdf",
-        png="figures/fig6_1.png",
-    params:
-        config=config_sections("plots"),
-    log:
-        "logs/fig6_1.log",
-    conda:
-        "../envs/lmicontrol.yaml"
-    script:
-        "../scripts/diagram_fig6_1.py"
-
-
-rule diagram_fig6_3:
-    output:
-        pdf="figures/fig6_3.pdf",
-        png="figures/fig6_3.png",
-    params:
-        config=config_sections("designs/rtac_hinf/theta_deg", "plots"),
-    log:
-        "logs/fig6_3.log",
-    conda:
-        "../envs/lmicontrol.yaml"
-    script:
-        "../scripts/diagram_fig6_3.py"
-
-
-rule diagram_fig6_4:
-    output:
-        pdf="figures/fig6_4.pdf",
-        png="figures/fig6_4.png",
-    params:
-        config=config_sections("plots"),
-    log:
-        "logs/fig6_4.log",
-    conda:
-        "../envs/lmicontrol.yaml"
-    script:
-        "../scripts/diagram_fig6_4.py"
-
-
-rule diagram_fig6_8:
-    output:
-        pdf="figures/fig6_8.pdf",
-        png="figures/fig6_8.png",
-    params:
-        config=config_sections("designs/rtac_gs/noise", "plots"),
-    log:
-        "logs/fig6_8.log",
-    conda:
-        "../envs/lmicontrol.yaml"
-    script:
-        "../scripts/diagram_fig6_8.py"
-
-
-rule diagram_fig6_9:
-    output:
-        pdf="figures/fig6_9.pdf",
-        png="figures/fig6_9.png",
-    params:
-        config=config_sections("rtac/gs_parameter_bounds", "designs/rtac_gs/noise", "plots"),
-    log:
-        "logs/fig6_9.log",
-    conda:
-        "../envs/lmicontrol.yaml"
-    script:
-        "../scripts/diagram_fig6_9.py"

@@ -1,4 +1,5 @@
-# Chapter 7: missile autopilot, LFT gain scheduling (design id missile_gs).
+# Chapter 7: missile autopilot, LFT gain scheduling (design id missile_gs, method lft; lmicontrol.cases.missile).
+from lmicontrol.cases import missile  # noqa: E402
 
 # Headline numbers of this design go to results/summary.json once its figures are implemented.
 if "fig7_3" in IMPLEMENTED_FIGURES:
@@ -9,93 +10,84 @@ if "fig7_3" in IMPLEMENTED_FIGURES:
 
 
 rule missile_gs_plant:
+    input:
+        lib=library("missile_gs_plant"),
     output:
         plant="results/missile_gs/plant.npz",
     params:
-        config=config_sections("missile", "designs/missile_gs/weights"),
+        config=config_sections(*missile.SECTIONS["missile_gs"]),
     log:
         "logs/missile_gs/plant.log",
     conda:
-        "../envs/lmicontrol.yaml"
+        ENV
     script:
         "../scripts/missile_gs_plant.py"
 
 
 rule missile_trajectories:
+    input:
+        lib=library("missile_trajectories"),
     output:
         "results/missile_gs/trajectories.npz",
     params:
-        config=config_sections("missile", "designs/missile_gs"),
+        config=config_sections("missile/parameter_bounds", "designs/missile_gs/simulation/t_final",
+                               "designs/missile_gs/trajectory_1", "designs/missile_gs/trajectory_2"),
     log:
         "logs/missile_gs/trajectories.log",
     conda:
-        "../envs/lmicontrol.yaml"
+        ENV
     script:
         "../scripts/missile_trajectories.py"
 
 
 rule missile_gs_simulation:
     input:
+        lib=library("missile_simulation"),
         controller="results/missile_gs/controller.npz",
         trajectories="results/missile_gs/trajectories.npz",
     output:
         traces="results/missile_gs/simulation.npz",
         metrics="results/missile_gs/simulation_metrics.json",
     params:
-        config=config_sections("missile", "designs/missile_gs"),
+        config=config_sections("missile/parameter_bounds", "designs/missile_gs/simulation",
+                               "designs/missile_gs/trajectory_1", "designs/missile_gs/trajectory_2"),
     log:
         "logs/missile_gs/simulation.log",
     conda:
-        "../envs/lmicontrol.yaml"
+        ENV
     script:
         "../scripts/missile_simulation.py"
 
 
 rule plot_fig7_2:
     input:
+        lib=library("fig7_2"),
         trajectories="results/missile_gs/trajectories.npz",
     output:
         pdf="figures/fig7_2.pdf",
         png="figures/fig7_2.png",
     params:
-        config=config_sections("plots"),
+        config=config_sections("plots/dpi"),
     log:
         "logs/fig7_2.log",
     conda:
-        "../envs/lmicontrol.yaml"
+        ENV
     script:
         "../scripts/fig7_2.py"
 
 
 rule plot_fig7_3:
     input:
+        lib=library("fig7_3"),
         traces="results/missile_gs/simulation.npz",
     output:
         pdf="figures/fig7_3.pdf",
         png="figures/fig7_3.png",
     params:
-        config=config_sections("plots"),
+        config=config_sections("plots/dpi"),
     log:
         "logs/fig7_3.log",
     conda:
-        "../envs/lmicontrol.yaml"
+        ENV
     script:
         "../scripts/fig7_3.py"
-
-
-# ---------------------------------------------------------------------------
-# Block diagrams and sketches (figures of kind "diagram"), drawn by lmicontrol.diagrams
-# ---------------------------------------------------------------------------
-
-rule diagram_fig7_1:
-    output:
-        pdf="figures/fig7_1.pdf",
-        png="figures/fig7_1.png",
-    params:
-        config=config_sections("missile/parameter_bounds", "plots"),
-    log:
-        "logs/fig7_1.log",
-    conda:
-        "../envs/lmicontrol.yaml"
-    script:
-        "../scripts/diagram_fig7_1.py"

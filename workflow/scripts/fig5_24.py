@@ -1,15 +1,15 @@
 """Figure 5.24: the spiral parameter trajectories used for the LPV simulation (section 5.4.3)."""
 import numpy as np
 
+from lmicontrol.cases import manipulator
 from lmicontrol.pipeline import setup_script
 from lmicontrol.plotting import new_figure, save_figure
-from lmicontrol.trajectories import manipulator_spiral
 
 config = setup_script(snakemake)
 lpv = config["manipulator"]["lpv"]
 spiral = lpv["spiral"]
 t = np.linspace(0.0, spiral["t_final"], 2001)
-p = manipulator_spiral(t, spiral)
+p = manipulator.spiral(t, spiral)
 bounds = [lpv["parameter_bounds"][name] for name in ("p1", "p2", "p3")]
 fig = new_figure(figsize=(10.0, 4.4))[0]
 fig.clf()

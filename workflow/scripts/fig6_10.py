@@ -2,18 +2,18 @@
 import numpy as np
 
 from lmicontrol.pipeline import setup_script
-from lmicontrol.case_studies import rtac, design_weights, frozen_lft_controller
-from lmicontrol.io import read_statespace
+from lmicontrol.cases import design_weights, rtac
+from lmicontrol.io import read_controller
 from lmicontrol.interconnect import disturbance_closed_loop
 from lmicontrol.plotting import new_figure, save_figure, sigma, magnitude_db, frequency_axis
 
 config = setup_script(snakemake)
 design = config["designs"]["rtac_gs"]
-controller, meta = read_statespace(snakemake.input.controller)
+controller = read_controller(snakemake.input.controller)
 theta0 = np.deg2rad(design["frozen_theta_deg"])
-linear = rtac(config).linearize(theta0)
+linear = rtac.model(config).linearize(theta0)
 p_frozen = np.array([np.cos(theta0), 0.0])
-frozen_controller = frozen_lft_controller(controller, meta, p_frozen)
+frozen_controller = controller.frozen(p_frozen)
 closed = disturbance_closed_loop(linear, frozen_controller, 1)[:2, :]
 lo, hi = design["omega_range"]
 omega = np.logspace(np.log10(lo), np.log10(hi), config["plots"]["frequency_points"])

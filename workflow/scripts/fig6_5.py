@@ -2,15 +2,15 @@
 import numpy as np
 
 from lmicontrol.pipeline import setup_script
-from lmicontrol.io import read_statespace
-from lmicontrol.case_studies import design_weights
+from lmicontrol.cases import design_weights
+from lmicontrol.io import read_controller, read_statespace
 from lmicontrol.interconnect import disturbance_closed_loop
 from lmicontrol.plotting import new_figure, save_figure, sigma, magnitude_db, frequency_axis
 
 config = setup_script(snakemake)
 design = config["designs"]["rtac_hinf"]
 linear, meta = read_statespace(snakemake.input.linear)
-controller, _ = read_statespace(snakemake.input.controller)
+controller = read_controller(snakemake.input.controller).frozen()
 weights = design_weights(config, "rtac_hinf")
 lo, hi = design["analysis"]["omega_range"]
 omega = np.logspace(np.log10(lo), np.log10(hi), config["plots"]["frequency_points"])

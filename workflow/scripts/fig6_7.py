@@ -2,7 +2,7 @@
 import numpy as np
 
 from lmicontrol.pipeline import setup_script
-from lmicontrol.io import read_json
+from lmicontrol.files import read_json
 from lmicontrol.plotting import new_figure, save_figure
 
 config = setup_script(snakemake)

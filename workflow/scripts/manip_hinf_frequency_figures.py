@@ -6,16 +6,16 @@ fig5_9 / fig5_10: S / T at several q2 with the same controller.
 import numpy as np
 
 from lmicontrol.pipeline import setup_script
-from lmicontrol.case_studies import manipulator, design_weights
-from lmicontrol.io import read_statespace
+from lmicontrol.cases import design_weights, manipulator
+from lmicontrol.io import read_controller, read_statespace
 from lmicontrol.interconnect import feedback_loops
 from lmicontrol.plotting import new_figure, save_figure, sigma, magnitude_db, frequency_axis
 
 config = setup_script(snakemake)
 design = config["designs"]["manip_hinf"]
 fig_name = snakemake.wildcards.fig
-robot = manipulator(config)
-controller, _ = read_statespace(snakemake.input.controller)
+robot = manipulator.model(config)
+controller = read_controller(snakemake.input.controller).frozen()
 design_plant, _ = read_statespace(snakemake.input.linear)
 weights = design_weights(config, "manip_hinf")
 lo, hi = design["analysis"]["omega_range"]

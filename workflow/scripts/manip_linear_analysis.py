@@ -6,8 +6,8 @@ and the settling times (2 % band).
 import numpy as np
 
 from lmicontrol.pipeline import setup_script
-from lmicontrol.case_studies import manipulator
-from lmicontrol.io import read_statespace, write_npz, write_json
+from lmicontrol.cases import manipulator
+from lmicontrol.io import read_controller, write_npz, write_json
 from lmicontrol.interconnect import feedback_loops
 from lmicontrol.analysis.responses import settling_time, step_response_traces, bandwidth_crossing
 from lmicontrol.plotting import sigma
@@ -16,8 +16,8 @@ from lmicontrol.analysis.norms import spectral_abscissa
 config = setup_script(snakemake)
 design = config["designs"]["manip_hinf"]
 settings = design["analysis"]
-robot = manipulator(config)
-controller, _ = read_statespace(snakemake.input.controller)
+robot = manipulator.model(config)
+controller = read_controller(snakemake.input.controller).frozen()
 amplitude = np.asarray(settings["step_amplitude"], float)
 t = np.linspace(0.0, settings["step_horizon"], settings["step_points"])
 q2_values = sorted(set(settings["q2_deg"]) | {design["q2_deg"]})

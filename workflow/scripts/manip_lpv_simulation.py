@@ -6,34 +6,29 @@ spiral of Figure 5.24 and a small step (pdsimul in the thesis); mode
 measured p(x) of section 5.4.3.  The controller is K(p) = sum alpha_i(p) K_i;
 p outside Table 5.2's box is projected onto it, and the excursion is reported.
 """
-import json
-
 import numpy as np
 
 from lmicontrol.analysis.responses import settling_time
-from lmicontrol.case_studies import manipulator
-from lmicontrol.io import write_json, write_npz
+from lmicontrol.cases import manipulator
+from lmicontrol.io import read_controller, write_json, write_npz
 from lmicontrol.models.manipulator import TwoLinkManipulator
 from lmicontrol.pipeline import setup_script
 from lmicontrol.simulation import ScheduledController, simulate_closed_loop, tracking_error
-from lmicontrol.synthesis.polytopic import parameter_box, polytopic_controller_matrices
-from lmicontrol.trajectories import manipulator_spiral
 
 config = setup_script(snakemake)
-mode, settings = snakemake.params.mode, snakemake.params.settings
+mode = snakemake.wildcards.run
+settings = config["designs"]["manip_lpv"][mode]
 lpv = config["manipulator"]["lpv"]
-robot = manipulator(config)
+robot = manipulator.model(config)
 T = lpv["prefilter_time_constant"]
 prefiltered = TwoLinkManipulator.prefiltered_quasi_lpv(robot.quasi_lpv_matrices(), T)
-with np.load(snakemake.input.controller) as data:
-    meta = json.loads(str(data["metadata"]))
-    box = parameter_box(list(zip(meta["parameter_lower"], meta["parameter_upper"])), meta["parameter_names"])
-    matrices = polytopic_controller_matrices(data["A"], data["B"], data["C"], data["D"], box)
+controller = read_controller(snakemake.input.controller)
+box = controller.box
 lo, hi = np.asarray(box.lower), np.asarray(box.upper)
 
 if mode == "lpv_step":
     def schedule(t, x):
-        return manipulator_spiral(t, lpv["spiral"])
+        return manipulator.spiral(t, lpv["spiral"])
 
     def plant(t, x, u):
         return TwoLinkManipulator.prefiltered_lpv_vector_field(prefiltered, x, u, schedule(t, x))
@@ -51,9 +46,9 @@ else:
     q0 = np.deg2rad(settings["initial_deg"])
     target = np.deg2rad(settings["target_deg"])
 
-controller = ScheduledController(matrices, lambda t, x, y: schedule(t, x), name="polytopic K(p)")
+scheduled = ScheduledController(controller.matrices, lambda t, x, y: schedule(t, x), name="polytopic K(p)")
 result = simulate_closed_loop(
-    plant, controller, x0=np.concatenate([q0, np.zeros(4)]), t_final=settings["t_final"],
+    plant, scheduled, x0=np.concatenate([q0, np.zeros(4)]), t_final=settings["t_final"],
     output=lambda t, x: x[:2], controller_input=tracking_error(target), method=settings["method"],
     dt=settings["dt"], iteration=settings.get("iteration", "fixed-point"),
     record=lambda t, x, y: schedule(t, x),

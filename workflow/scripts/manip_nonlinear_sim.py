@@ -1,16 +1,19 @@
-"""Nonlinear simulation of the manipulator with an LTI controller (Figures 5.11, 5.20, 5.28-5.30)."""
+"""Nonlinear simulation of the manipulator with an LTI controller (Figures 5.11, 5.20, 5.28-5.30).
+
+Settings: ``designs/<design>/nonlinear`` of the design named by the rule (params ``design``).
+"""
 import numpy as np
 
 from lmicontrol.pipeline import setup_script
-from lmicontrol.case_studies import manipulator
-from lmicontrol.io import read_statespace, write_npz, write_json
+from lmicontrol.cases import manipulator
+from lmicontrol.io import read_controller, write_npz, write_json
 from lmicontrol.simulation import LTIController, simulate_closed_loop, tracking_error
 from lmicontrol.analysis.responses import settling_time
 
 config = setup_script(snakemake)
-settings = snakemake.params.settings
-robot = manipulator(config)
-controller, _ = read_statespace(snakemake.input.controller)
+settings = config["designs"][snakemake.params.design]["nonlinear"]
+robot = manipulator.model(config)
+controller = read_controller(snakemake.input.controller).frozen()
 q0 = np.deg2rad(settings["initial_deg"])
 target = np.deg2rad(settings["target_deg"])
 result = simulate_closed_loop(

@@ -7,29 +7,27 @@ u = F_l(K, Theta(t)) [e; q] with the same, measured, parameters.
 import numpy as np
 
 from lmicontrol.pipeline import setup_script
-from lmicontrol.io import read_statespace, write_npz, write_json
-from lmicontrol.case_studies import lft_controller_box, scheduled_lft_controller
-from lmicontrol.models import MissileModel
-from lmicontrol.simulation import simulate_closed_loop
-from lmicontrol.trajectories import missile_trajectories
+from lmicontrol.cases import missile
+from lmicontrol.io import read_controller, write_npz, write_json
+from lmicontrol.simulation import ScheduledController, simulate_closed_loop
 from lmicontrol.analysis.responses import settling_time
 
 config = setup_script(snakemake)
 design = config["designs"]["missile_gs"]
 settings = design["simulation"]
-controller, meta = read_statespace(snakemake.input.controller)
-box = lft_controller_box(meta)
-missile = MissileModel(config["missile"]["parameter_bounds"]["Z_alpha"], config["missile"]["parameter_bounds"]["M_alpha"])
+controller = read_controller(snakemake.input.controller)
+box = controller.box
+model = missile.model(config)
 step = settings["reference_step"]
 
 arrays, metrics = {}, {}
-for name, trajectory in missile_trajectories(design).items():
-    scheduled = scheduled_lft_controller(controller, meta,
-                                         lambda t, x, y, trajectory=trajectory: np.array(trajectory(t), float))
+for name, trajectory in missile.trajectories(design).items():
+    scheduled = ScheduledController(controller.matrices,
+                                    scheduling=lambda t, x, y, trajectory=trajectory: np.array(trajectory(t), float))
     result = simulate_closed_loop(
-        lambda t, x, v, trajectory=trajectory: missile.vector_field(x, v, trajectory(t)), scheduled,
+        lambda t, x, v, trajectory=trajectory: model.vector_field(x, v, trajectory(t)), scheduled,
         x0=np.zeros(2), t_final=settings["t_final"],
-        output=lambda t, x: missile.C @ x,                                   # [a_zv, q]
+        output=lambda t, x: model.C @ x,                                   # [a_zv, q]
         controller_input=lambda t, y: np.array([step - y[0], y[1]]),        # [e, q]
         method=settings["method"], dt=settings["dt"], iteration=settings.get("iteration", "fixed-point"),
         record=lambda t, x, y, trajectory=trajectory: np.array(trajectory(t), float),

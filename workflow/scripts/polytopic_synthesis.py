@@ -1,36 +1,35 @@
 """Polytopic gain-scheduled H-infinity synthesis (section 4.2, hinfgs) of a cached descriptor LPV plant.
 
-The vertex controllers are written only after the kernel's verification: at the
-8 vertices and at seeded random frozen points of the box, the frozen closed
-loop on the true descriptor plant is stable with norm <= gamma.
+For every design with ``designs/<design>/method: polytopic``.  The vertex
+controllers are written only after the kernel's verification: at the vertices
+and at seeded random frozen points of the box (``numerics/random_seed``), the
+frozen closed loop on the true descriptor plant is stable with norm <= gamma.
 """
-import json
 import logging
 
 import numpy as np
 
-from lmicontrol.io import read_affine_system, write_json, write_mat, write_npz
+from lmicontrol.controllers import Polytopic, box_metadata
+from lmicontrol.io import read_affine_system, write_controller, write_json
 from lmicontrol.pipeline import setup_script
-from lmicontrol.synthesis.polytopic import box_corners, descriptor_to_polytopic, polytopic_hinf
+from lmicontrol.synthesis.polytopic import descriptor_to_polytopic, polytopic_hinf
 
-setup_script(snakemake)
+config = setup_script(snakemake)
+design = snakemake.wildcards.design
 log = logging.getLogger("lmicontrol.polytopic_synthesis")
 system, meta = read_affine_system(snakemake.input.plant)
 plant, cover = descriptor_to_polytopic(system, meta["nmeas"], meta["ncon"])
-options = dict(snakemake.params.options)
-result = polytopic_hinf(plant, frozen_plant=cover.frozen_plant, seed=snakemake.params.seed, **options)
+result = polytopic_hinf(plant, frozen_plant=cover.frozen_plant, seed=config["numerics"]["random_seed"],
+                        **config["designs"][design]["synthesis"])
 log.info("gamma %.6g (LMI %.6g), order %d, worst verified norm %.6g over %d points", result.gamma,
          result.gamma_lmi, result.order, result.max_verified_norm, len(result.verification))
 Ks = result.vertex_controllers
 stack = {key: np.stack([np.asarray(getattr(K, key), float) for K in Ks]) for key in "ABCD"}
 convention = ("u = K(p) e (positive feedback on e = r - q), K(p) = sum_i alpha_i(p) K_i with the multilinear "
               "coordinates alpha_i of p in the box; vertex i at corner i (first parameter slowest)")
-corners = box_corners(system.box)
-box = {"parameter_names": list(system.box.names), "parameter_lower": list(system.box.lower),
-       "parameter_upper": list(system.box.upper)}
-write_npz(snakemake.output.controller, **stack, corners=corners,
-          metadata=np.array(json.dumps(dict(box, feedback=convention, gamma=float(result.gamma)), sort_keys=True)))
-write_mat(snakemake.output.mat, dict(stack, corners=corners, gamma=result.gamma, feedback=convention, **box))
+controller = Polytopic(**stack, box=system.box,
+                       metadata=dict(box_metadata(system.box), feedback=convention, gamma=float(result.gamma)))
+write_controller(snakemake.output.controller, controller, mat_path=snakemake.output.mat)
 write_json(snakemake.output.metrics, {
     "gamma": result.gamma,
     "gamma_lmi": result.gamma_lmi,

@@ -1,11 +1,10 @@
 """The reproduction report: thesis values (config/thesis_values.yaml) next to results/summary.json, and the figure list."""
-from lmicontrol.config import load_yaml
-from lmicontrol.io import read_json, write_text
+from lmicontrol.files import read_json, read_yaml, write_text
 from lmicontrol.pipeline import load_figure_registry, setup_script
 from lmicontrol.report import reproduction_report
 
 setup_script(snakemake)
 summary = read_json(snakemake.input.summary)
-thesis_values = load_yaml(snakemake.input.thesis_values)
+thesis_values = read_yaml(snakemake.input.thesis_values)
 figures = load_figure_registry(snakemake.input.figures)
 write_text(snakemake.output.report, reproduction_report(summary, thesis_values, figures))

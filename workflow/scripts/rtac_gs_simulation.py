@@ -8,34 +8,32 @@ it stayed inside the design box of Table 6.2 (|theta| < 84.3 deg).
 import numpy as np
 
 from lmicontrol.pipeline import setup_script
-from lmicontrol.case_studies import rtac, lft_controller_box, scheduled_lft_controller
-from lmicontrol.io import read_statespace, write_npz, write_json
-from lmicontrol.simulation import simulate_closed_loop
+from lmicontrol.cases import rtac
+from lmicontrol.io import read_controller, write_npz, write_json
+from lmicontrol.simulation import ScheduledController, simulate_closed_loop
 from lmicontrol.analysis.responses import settling_time
 
 config = setup_script(snakemake)
 design = config["designs"]["rtac_gs"]
 run = design["simulations"][snakemake.wildcards.run]
 integration = design["integration"]
-model = rtac(config)
-controller, meta = read_statespace(snakemake.input.controller)
-box = lft_controller_box(meta)
+model = rtac.model(config)
+controller = read_controller(snakemake.input.controller)
+box = controller.box
 
 x0 = np.zeros(4)
 if run["disturbance"] == "sine":
     def disturbance(t):
         return run["amplitude"] * np.sin(run["omega"] * t)
 elif run["disturbance"] == "impulse":
-    # An impulse of force on the cart makes the velocities jump: E(p1) [dtheta; dz]^+ = [0; impulse].
-    E, _, _ = model.descriptor_matrices(np.cos(x0[0]), 0.0)
-    x0[2:] = np.linalg.solve(E[2:, 2:], [0.0, run["amplitude"]])
+    x0 = rtac.impulse_initial_state(model, run["amplitude"])
 
     def disturbance(t):
         return 0.0
 else:
     raise ValueError(f"designs/rtac_gs/simulations: unknown disturbance {run['disturbance']!r} (sine or impulse)")
 
-scheduled = scheduled_lft_controller(controller, meta, lambda t, x, y: model.scheduling_parameters(x))
+scheduled = ScheduledController(controller.matrices, scheduling=lambda t, x, y: model.scheduling_parameters(x))
 result = simulate_closed_loop(
     lambda t, x, v: model.vector_field(x, v), scheduled, x0=x0, t_final=run["t_final"],
     output=lambda t, x: x[:2], controller_input=lambda t, y: y,

@@ -3,14 +3,14 @@ import numpy as np
 import control
 
 from lmicontrol.pipeline import setup_script
-from lmicontrol.io import read_statespace, write_npz, write_json
+from lmicontrol.io import read_controller, read_statespace, write_npz, write_json
 from lmicontrol.interconnect import disturbance_closed_loop
 from lmicontrol.analysis.responses import settling_time
 
 config = setup_script(snakemake)
 settings = config["designs"]["rtac_hinf"]["analysis"]
 linear, _ = read_statespace(snakemake.input.linear)
-controller, _ = read_statespace(snakemake.input.controller)
+controller = read_controller(snakemake.input.controller).frozen()
 loop = disturbance_closed_loop(linear, controller, n_disturbance=1)   # d -> [theta, z, N]
 t = np.linspace(0.0, settings["impulse_horizon"], settings["impulse_points"])
 response = control.impulse_response(loop, T=t)

@@ -1,6 +1,6 @@
 """Gather every step's metrics into results/summary.json (checked by CI against references)."""
 from lmicontrol.pipeline import setup_script
-from lmicontrol.io import read_json, write_json
+from lmicontrol.files import read_json, write_json
 
 setup_script(snakemake)
 sources = snakemake.params.sources

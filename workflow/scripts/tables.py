@@ -1,16 +1,15 @@
 """Render Tables 5.1, 5.2, 6.1, 6.2 of the thesis as Markdown from config/config.yaml."""
 from lmicontrol.pipeline import setup_script
-from lmicontrol.io import write_text
+from lmicontrol.files import write_text
 
 config = setup_script(snakemake)
-table = snakemake.params.table
+table = snakemake.wildcards.table.replace("_", ".")          # 5_1 -> 5.1
 
 
 def markdown(title, header, rows):
     lines = [f"**{title}**", "", "| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     lines += ["| " + " | ".join(str(c) for c in row) + " |" for row in rows]
     return "\n".join(lines) + "\n"
-
 
 
 if table == "5.1":
