@@ -1,12 +1,13 @@
 # Two commands do everything on a fresh machine (see README.md):
 #   make figures   install the pinned environment, then build every figure and result
-#   make test      install the pinned environment, then run the test suite
+#   make test      install the pinned environment, then run the test suite (what CI runs)
+#   make test-fast the unit tests only (tests/unit), for day-to-day work
 PYTHON ?= python3
 VENV   ?= .venv
 BIN    := $(VENV)/bin
 JOBS   ?= 2
 
-.PHONY: install figures test lint clean benchmarks
+.PHONY: install figures test test-fast lint clean benchmarks
 
 install: $(VENV)/.installed
 
@@ -21,6 +22,9 @@ figures: install
 
 test: install
 	$(BIN)/python -m pytest -q -ra
+
+test-fast: install
+	$(BIN)/python -m pytest -q -ra tests/unit
 
 lint: install
 	$(BIN)/snakemake --lint

@@ -24,7 +24,7 @@ import numpy as np
 import control
 
 from lmicontrol.errors import LmiControlError
-from lmicontrol.case_studies import manip_hinf_problem, rtac_hinf_problem
+from lmicontrol.cases import manipulator, rtac
 from lmicontrol.config import load_config
 from lmicontrol.synthesis.hinf_lmi import hinfsyn_lmi
 from lmicontrol.synthesis.riccati import hinfsyn_riccati
@@ -38,14 +38,14 @@ def manipulator_plant(q2_deg=None):
     config = copy.deepcopy(CONFIG)
     if q2_deg is not None:
         config["designs"]["manip_hinf"]["q2_deg"] = q2_deg
-    _, plant, sizes = manip_hinf_problem(config)
-    return plant, sizes
+    problem = manipulator.hinf_problem(config)
+    return problem.plant, problem.extras["sizes"]
 
 
 def rtac_plant():
     """The pipeline's RTAC plant of section 6.3 at the design angle."""
-    _, plant, sizes = rtac_hinf_problem(CONFIG, CONFIG["designs"]["rtac_hinf"]["theta_deg"])
-    return plant, sizes
+    problem = rtac.hinf_problem(CONFIG)
+    return problem.plant, problem.extras["sizes"]
 
 
 def regular_plant(seed=0):

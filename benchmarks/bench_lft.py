@@ -15,26 +15,27 @@ from __future__ import annotations
 import argparse
 import platform
 import time
+from pathlib import Path
 
 import numpy as np
 
-from lmicontrol.lpv_plants import missile_lft_plant
+from lmicontrol.cases import missile as missile_case, rtac as rtac_case
+from lmicontrol.config import load_config
 from lmicontrol.synthesis.lft_gain_scheduling import lft_gain_scheduled_hinf
 
 
+CONFIG = load_config(Path(__file__).resolve().parents[1] / "config" / "config.yaml")
+
+
 def _cases():
-    missile = missile_lft_plant()
+    missile = missile_case.lft_plant(CONFIG)
     yield "missile (ch. 7)", missile, dict(missile.info["recommended_options"])
-    try:
-        from lmicontrol.lpv_plants import rtac_lft_plant
-        rtac = rtac_lft_plant()
-    except NotImplementedError:
-        return
+    rtac = rtac_case.lft_plant(CONFIG, noise="both")
     yield "RTAC (6.4)", rtac, dict(rtac.info.get("recommended_options", {}))   # = config rtac_gs
     yield "RTAC (6.4)", rtac, {"scaling_form": "unit"}
     yield "RTAC (6.4)", rtac, {"scaling_form": "thesis"}
     yield "RTAC (6.4)", rtac, {"scaling_form": "thesis", "frequency_scale": 10.0}
-    yield "RTAC (6.4), noise on theta", rtac_lft_plant(noise="theta"), \
+    yield "RTAC (6.4), noise on theta", rtac_case.lft_plant(CONFIG, noise="theta"), \
         dict(rtac.info.get("recommended_options", {}))
 
 

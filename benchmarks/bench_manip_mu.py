@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from lmicontrol.config import load_config
-from lmicontrol import case_studies as cs
+from lmicontrol.cases import manipulator_mu as cs
 from lmicontrol.analysis.mu import worst_case_gain
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -17,13 +17,16 @@ from __future__ import annotations
 import argparse
 import platform
 import time
+from pathlib import Path
 
 import numpy as np
 
+from lmicontrol.cases import manipulator
+from lmicontrol.config import load_config
 from lmicontrol.lft import AffineParameterDependentSystem
 from lmicontrol.analysis.quadratic_stability import quadratic_stability
 from lmicontrol.synthesis.polytopic import (
-    descriptor_closed_loop_vertices, descriptor_to_polytopic, manipulator_polytopic_problem, parameter_box,
+    descriptor_closed_loop_vertices, descriptor_to_polytopic, parameter_box,
     polytopic_hinf, polytopic_plant_from_affine)
 
 
@@ -54,7 +57,9 @@ def _cases(with_manipulator):
         system = random_affine_system(k)
         yield f"random, k = {k}", system, polytopic_plant_from_affine(system, 1, 1), None
     if with_manipulator:
-        system, nmeas, ncon = manipulator_polytopic_problem()
+        problem = manipulator.problem(load_config(Path(__file__).resolve().parents[1] / "config" / "config.yaml"),
+                                      "manip_lpv")
+        system, nmeas, ncon = problem.plant, problem.nmeas, problem.ncon
         plant, report = descriptor_to_polytopic(system, nmeas, ncon)
         yield "manipulator 5.4.3 (thesis 1.87)", system, plant, report
 

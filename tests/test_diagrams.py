@@ -2,8 +2,10 @@
 
 Each diagram must show the interconnection the library builds, so the labels
 are checked against the signal names of the plants themselves where a builder
-exists (mixed_sensitivity_plant, weighted_disturbance_plant, rtac_lft_plant,
-missile_lft_plant) and against the thesis text otherwise (sections 5.4.2-5.4.3).
+exists (mixed_sensitivity_plant, weighted_disturbance_plant, cases.rtac.rtac_lft_plant,
+cases.missile.missile_lft_plant) and against the thesis text otherwise (sections 5.4.2-5.4.3).
+The drawing options are those the pipeline passes: config values named by the
+figure registry (config/figures.yaml, ``options``).
 """
 import io
 
@@ -16,7 +18,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 from lmicontrol.diagrams import DIAGRAMS, BlockDiagram, draw_diagram, diagram_texts  # noqa: E402
 from lmicontrol.errors import ConfigError  # noqa: E402
-from lmicontrol.pipeline import load_figure_registry  # noqa: E402
+from lmicontrol.pipeline import diagram_options, load_figure_registry  # noqa: E402
 
 # Labels (mathtext) and blocks each diagram must contain.
 EXPECTED = {
@@ -46,15 +48,24 @@ EXPECTED = {
 
 
 @pytest.fixture(scope="module")
-def drawn():
-    figures = {tag: draw_diagram(tag) for tag in DIAGRAMS}
+def registry(repo_root):
+    return load_figure_registry(repo_root / "config" / "figures.yaml")
+
+
+def draw_from_config(tag, registry, config, **overrides):
+    """Draw ``tag`` with the options the pipeline passes (config values named in the registry)."""
+    return draw_diagram(tag, **{**diagram_options(registry[tag], config), **overrides})
+
+
+@pytest.fixture(scope="module")
+def drawn(registry, config):
+    figures = {tag: draw_from_config(tag, registry, config) for tag in DIAGRAMS}
     yield figures
     for fig in figures.values():
         plt.close(fig)
 
 
-def test_every_diagram_of_the_registry_has_a_drawing(repo_root):
-    registry = load_figure_registry(repo_root / "config" / "figures.yaml")
+def test_every_diagram_of_the_registry_has_a_drawing(registry):
     diagrams = {tag for tag, fig in registry.items() if fig["kind"] == "diagram"}
     assert diagrams == set(DIAGRAMS) == set(EXPECTED)
 
@@ -141,8 +152,8 @@ def test_feedback_signs_follow_the_library_conventions(drawn):
 
 def test_mixed_sensitivity_diagram_matches_the_plant(config, drawn):
     """Figure 5.2: one error label per weight of designs/manip_hinf, and the plant has 2 channels each."""
-    from lmicontrol.case_studies import manip_hinf_problem
-    _, plant, sizes = manip_hinf_problem(config)
+    from lmicontrol.cases import manipulator
+    sizes = manipulator.problem(config, "manip_hinf").extras["sizes"]
     weights = sorted(config["designs"]["manip_hinf"]["weights"])
     assert weights == ["W1", "W2", "W3"]
     texts = diagram_texts(drawn["fig5_2"])
@@ -150,10 +161,11 @@ def test_mixed_sensitivity_diagram_matches_the_plant(config, drawn):
     assert sizes["n_z"] == 2 * len(weights) and sizes["n_y"] == 2 and sizes["n_w"] == 2
 
 
-def test_rtac_diagrams_match_the_lft_plant(drawn):
+def test_rtac_diagrams_match_the_lft_plant(drawn, config):
     """Figures 6.8-6.9: inputs d, n_theta, n_z, N and two measurements of rtac_lft_plant; Theta of size r = 3."""
-    from lmicontrol.lpv_plants import rtac_lft_plant
-    design = rtac_lft_plant(noise="both")
+    from lmicontrol.cases import rtac
+    assert config["designs"]["rtac_gs"]["noise"] == "both"               # the reading drawn by `drawn`
+    design = rtac.lft_plant(config)
     inputs = design.plant.input_labels
     assert inputs[-4:] == ["d", "n_theta", "n_z", "N"]
     assert design.nmeas == 2 and design.ncon == 1 and design.block_sizes == [2, 1]
@@ -164,16 +176,16 @@ def test_rtac_diagrams_match_the_lft_plant(drawn):
     for noise, label in (("theta", "$n_\\theta$"), ("common", "$n$")):
         other = draw_diagram("fig6_8", noise=noise)
         assert label in diagram_texts(other) and "$[n_\\theta;\\ n_z]$" not in diagram_texts(other)
-        assert rtac_lft_plant(noise=noise).plant.ninputs == design.plant.ninputs - 1
+        assert rtac.lft_plant(config, noise=noise).plant.ninputs == design.plant.ninputs - 1
         plt.close(other)
     with pytest.raises(ConfigError, match="noise reading"):
-        draw_diagram("fig6_9", noise="sensor")
+        draw_diagram("fig6_9", parameter_bounds=config["rtac"]["gs_parameter_bounds"], noise="sensor")
 
 
-def test_missile_diagram_matches_the_lft_plant(drawn):
+def test_missile_diagram_matches_the_lft_plant(drawn, config):
     """Figure 7.1: outputs z1, z2 and measurements e, q; input r and control delta_m of missile_lft_plant."""
-    from lmicontrol.lpv_plants import missile_lft_plant
-    design = missile_lft_plant()
+    from lmicontrol.cases import missile
+    design = missile.lft_plant(config)
     assert design.plant.output_labels[-4:] == ["z1", "z2", "e", "q"]
     assert design.plant.input_labels[-2:] == ["r", "delta_m"]
     texts = diagram_texts(drawn["fig7_1"])
@@ -190,10 +202,19 @@ def test_configured_numbers_reach_the_labels():
     plt.close(fig)
 
 
+def test_diagram_options_come_from_the_config(registry, config):
+    """The registry names the config sections; the thesis numbers reach the drawings from there only."""
+    assert diagram_options(registry["fig5_1"], config) == {"delta_e_deg": 30.0}            # Table 5.1
+    assert diagram_options(registry["fig5_23"], config)["parameter_bounds"]["p2"] == [-6.0, 6.0]   # Table 5.2
+    assert diagram_options(registry["fig5_3"], config) == {}
+    with pytest.raises(TypeError, match="q2_deg"):
+        draw_diagram("fig5_2")                   # no default thesis number in the library
+
+
 def test_diagram_output_is_deterministic():
     outputs = []
     for _ in range(2):
-        fig = draw_diagram("fig5_2")
+        fig = draw_diagram("fig5_2", q2_deg=180.0)
         buffer = io.BytesIO()
         fig.savefig(buffer, format="png", dpi=60, metadata={"Software": None})
         plt.close(fig)

@@ -1,4 +1,4 @@
-"""Tests of the LFT utilities (lmicontrol.lft) and of the LFT plants (lmicontrol.lpv_plants)."""
+"""Tests of the LFT utilities (lmicontrol.lft) and of the LFT plants of the missile and RTAC cases."""
 import numpy as np
 import control
 import pytest
@@ -6,7 +6,7 @@ import pytest
 from lmicontrol.errors import ConfigError
 from lmicontrol.lft import (AffineParameterDependentSystem, ParameterBox, affine_to_lft,
                             lower_lft, scheduled_controller_matrices, theta_matrix, upper_lft)
-from lmicontrol.lpv_plants import missile_lft_plant
+from lmicontrol.cases import missile, rtac
 
 
 def _assert_same_realization(G, H, atol=1e-9):
@@ -102,10 +102,10 @@ def test_lower_lft_matches_explicit_formula():
 
 
 # -- missile LFT plant --------------------------------------------------------------------
-def test_missile_lft_plant_matches_frozen_model():
+def test_missile_lft_plant_matches_frozen_model(config):
     from lmicontrol.models.missile import MissileModel
 
-    dp = missile_lft_plant()
+    dp = missile.lft_plant(config)
     P = dp.plant
     assert dp.block_sizes == [1, 1] and dp.nmeas == 2 and dp.ncon == 1
     assert (P.nstates, P.ninputs, P.noutputs) == (6, 4, 6)     # 2 plant + 1 W1 + 3 W2 states
@@ -129,11 +129,10 @@ def test_missile_lft_plant_matches_frozen_model():
 
 
 # -- RTAC LFT plant (section 6.4): E(p1)^-1 represented exactly ------------------------------
-def test_rtac_lft_plant_matches_descriptor_model():
-    from lmicontrol.lpv_plants import rtac_lft_plant
+def test_rtac_lft_plant_matches_descriptor_model(config):
     from lmicontrol.models.rtac import RTAC
 
-    dp = rtac_lft_plant()
+    dp = rtac.lft_plant(config)
     assert dp.block_sizes == [2, 1]                  # p1 repeated (E is rank-2 in p1), p2 scalar
     P = dp.plant
     assert (P.nstates, P.ninputs, P.noutputs) == (6, 3 + 4, 3 + 4)

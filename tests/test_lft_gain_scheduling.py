@@ -5,7 +5,7 @@ import pytest
 
 from lmicontrol.errors import InfeasibleError, VerificationError
 from lmicontrol.lft import AffineParameterDependentSystem, ParameterBox, affine_to_lft
-from lmicontrol.lpv_plants import missile_lft_plant
+from lmicontrol.cases import missile as missile_case, rtac as rtac_case
 from lmicontrol.synthesis import lft_gain_scheduling as gs
 from lmicontrol.synthesis.lft_gain_scheduling import (LFTSynthesisOptions, lft_gain_scheduled_hinf,
                                                       verify_gain_scheduled)
@@ -223,8 +223,8 @@ def test_gamma_ladder_needs_free_gamma(spring):
 
 # -- missile (chapter 7) ---------------------------------------------------------------------
 @pytest.fixture(scope="module")
-def missile():
-    return missile_lft_plant()
+def missile(config):
+    return missile_case.lft_plant(config)
 
 
 def _missile_gamma_lmi(dp, **options):
@@ -288,15 +288,13 @@ def test_missile_controller_scheduled_in_physical_parameters(missile, missile_re
 
 
 # -- RTAC (section 6.4) --------------------------------------------------------------------------
-def test_rtac_thesis_form_certificate_does_not_cover_box():
+def test_rtac_thesis_form_certificate_does_not_cover_box(config):
     """Thesis form at gamma > 1 certifies only ||Theta|| <= 1/gamma; verification must catch it.
 
     Measured: gamma_lmi = 4.45 (thesis reports 2.9 with its own interconnection); at
     1.5 gamma_lmi the controller destabilizes the corner p1 = 0.1, p2 = -20.
     """
-    from lmicontrol.lpv_plants import rtac_lft_plant
-
-    dp = rtac_lft_plant()
+    dp = rtac_case.lft_plant(config)
     with pytest.raises(VerificationError, match=r"frozen theta = \[-1\.0, -1\.0\]"):
         lft_gain_scheduled_hinf(dp.plant, dp.block_sizes, dp.nmeas, dp.ncon, scaling_form="thesis",
                                 gamma_backoff=1.5, n_random=20)

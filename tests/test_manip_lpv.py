@@ -2,19 +2,29 @@
 import numpy as np
 import pytest
 
-from lmicontrol.case_studies import manip_lpv_problem, manipulator
+from lmicontrol.cases import manipulator
+from lmicontrol.controllers import Polytopic
 from lmicontrol.errors import ConfigError
 from lmicontrol.io import read_affine_system, write_affine_system
+from lmicontrol.lft import ParameterBox
 from lmicontrol.models.manipulator import TwoLinkManipulator
-from lmicontrol.synthesis.polytopic import (box_corners, manipulator_polytopic_problem, parameter_box,
-                                            polytopic_controller_matrices)
-from lmicontrol.trajectories import manipulator_spiral
+from lmicontrol.synthesis.polytopic import box_corners, parameter_box, polytopic_controller_matrices
+from lmicontrol.weights import Weight
+
+
+def _lpv_problem(config):
+    problem = manipulator.problem(config, "manip_lpv")
+    return problem.plant, problem.nmeas, problem.ncon
 
 
 def test_config_problem_is_the_thesis_problem(config):
-    """The config (Table 5.2, T, weights of 5.4.3) builds the same plant as the thesis defaults."""
-    system, nmeas, ncon = manip_lpv_problem(config)
-    reference, nmeas_ref, ncon_ref = manipulator_polytopic_problem()
+    """The config (Table 5.2, T, weights of 5.4.3) builds the plant of the numbers printed in section 5.4.3."""
+    system, nmeas, ncon = _lpv_problem(config)
+    W1 = Weight(tuple(np.polymul([1, 0.7826], [1, 0.7826])), tuple(1.25 * np.polymul([1, 0.007], [1, 0.007])), "W1")
+    W2 = Weight((1.0, 10.0), (1e-4, 1e-4 * 1e7), "W2")
+    box = ParameterBox(("p1", "p2", "p3"), (-1.2, -6.0, -6.0), (1.2, 6.0, 6.0))          # Table 5.2
+    reference, nmeas_ref, ncon_ref = manipulator.manipulator_polytopic_problem(TwoLinkManipulator(), 0.001, box,
+                                                                               W1, W2)
     assert (nmeas, ncon) == (nmeas_ref, ncon_ref) == (2, 2)
     np.testing.assert_allclose(system.system_matrix, reference.system_matrix, rtol=1e-12, atol=1e-9)
     for mine, ref in zip(system.system_terms + system.descriptor_terms,
@@ -24,7 +34,7 @@ def test_config_problem_is_the_thesis_problem(config):
 
 
 def test_affine_system_cache_round_trip(config, tmp_path):
-    system, nmeas, ncon = manip_lpv_problem(config)
+    system, nmeas, ncon = _lpv_problem(config)
     write_affine_system(tmp_path / "plant.npz", system, nmeas=nmeas, ncon=ncon)
     back, meta = read_affine_system(tmp_path / "plant.npz")
     p = np.array([0.3, -2.0, 5.0])
@@ -55,10 +65,25 @@ def test_scheduled_controller_interpolates_vertices_and_clips():
         polytopic_controller_matrices(A[:3], B[:3], C[:3], D[:3], box)
 
 
+def test_typed_polytopic_controller_schedules_like_the_kernel_helper():
+    """controllers.Polytopic (what the pipeline reads) gives the same K(p) as the kernel's helper, bit for bit."""
+    rng = np.random.default_rng(5)
+    box = parameter_box([(-1.2, 1.2), (-6.0, 6.0), (-6.0, 6.0)])
+    A, B, C, D = (rng.standard_normal((8, 4, 4)), rng.standard_normal((8, 4, 2)),
+                  rng.standard_normal((8, 2, 4)), rng.standard_normal((8, 2, 2)))
+    reference = polytopic_controller_matrices(A, B, C, D, box)
+    K = Polytopic(A, B, C, D, box)
+    for p in ([0.3, -2.0, 5.0], [1.2, 6.0, -6.0], [2.0, -9.0, 0.5], rng.uniform(-6, 6, 3)):
+        for got, want in zip(K.matrices(p), reference(p)):
+            np.testing.assert_array_equal(got, want)
+    np.testing.assert_array_equal(K.corners, box_corners(box))
+    np.testing.assert_allclose(K.frozen(box_corners(box)[5]).A, A[5], atol=1e-12)
+
+
 def test_spiral_of_figure_5_24(config):
     spiral = config["manipulator"]["lpv"]["spiral"]
     t = np.array([0.0, np.pi / 200, 0.1])
-    p = manipulator_spiral(t, spiral)
+    p = manipulator.spiral(t, spiral)
     np.testing.assert_allclose(p[0], [1.2, 0.0, 6.0])
     np.testing.assert_allclose(p[1], [0.0, 6.0 * np.exp(-10 * np.pi / 200), 0.0], atol=1e-12)
     np.testing.assert_allclose(p[2], np.exp(-1.0) * np.array([1.2 * np.cos(10), 6 * np.sin(10), 6 * np.cos(10)]))
@@ -66,7 +91,7 @@ def test_spiral_of_figure_5_24(config):
 
 def test_prefiltered_lpv_field_matches_the_nonlinear_model(config):
     """With p = p(x) the pre-filtered LPV model is the exact nonlinear manipulator plus the filter (5.4.20)."""
-    robot = manipulator(config)
+    robot = manipulator.model(config)
     T = config["manipulator"]["lpv"]["prefilter_time_constant"]
     pf = TwoLinkManipulator.prefiltered_quasi_lpv(robot.quasi_lpv_matrices(), T)
     rng = np.random.default_rng(7)

@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 
 from lmicontrol.analysis.mu import frequency_response_matrices
-from lmicontrol.case_studies import design_weights, manipulator
+from lmicontrol.cases import design_weights, manipulator
+from lmicontrol.cases.manipulator_mu import fixed_q2_closed_loop, manipulator_mu_plant
 from lmicontrol.config import load_config
 from lmicontrol.errors import ConfigError
-from lmicontrol.interconnect import manipulator_mu_plant
 from lmicontrol.lft import upper_lft
 
 OMEGA = np.logspace(-3, 3, 13)
@@ -20,7 +20,7 @@ OMEGA = np.logspace(-3, 3, 13)
 @pytest.fixture(scope="module")
 def setup():
     cfg = load_config("config/config.yaml")
-    man = manipulator(cfg)
+    man = manipulator.model(cfg)
     w = design_weights(cfg, "manip_mu")
     P, info = manipulator_mu_plant(man.params, w)
     return man, w, P, info
@@ -146,7 +146,6 @@ def test_fixed_q2_closed_loop_is_weighted_sensitivity(setup):
     """fixed_q2_closed_loop(F_l(P, K), q2): r -> W1 e equals W1 (I + G(q2) K)^-1 (a PD-lead controller)."""
     import control
     from lmicontrol.analysis.verify import closed_loop
-    from lmicontrol.case_studies import fixed_q2_closed_loop
     man, w, P, info = setup
     lead = control.ss(control.tf([30.0, 20.0], [0.01, 1.0]))          # 20 (1.5 s + 1) / (0.01 s + 1)
     K = control.append(lead, lead)

@@ -1,12 +1,16 @@
 """End-to-end runs of the Snakemake pipeline in scratch copies of the repository.
 
 These are the "CI checks of cached numeric results": the pipeline is run from
-scratch and results/summary.json is compared with the committed reference
+scratch once and results/summary.json is compared with the committed reference
 numbers in tests/reference/summary.json (tight tolerance) and with the thesis's
-values (config/thesis_values.yaml, loose tolerance).
+values (config/thesis_values.yaml, loose tolerance).  In that one workspace:
+a second run does nothing, touching a library file or a config section reruns
+exactly the jobs that depend on it, and rerunning a subset of the jobs gives
+byte-identical files (instead of a second full run).
 """
 import hashlib
 import json
+import os
 import shutil
 import subprocess
 import sys
@@ -175,14 +179,79 @@ def test_tables_and_provenance(built):
     assert f"| RTAC H∞ γ | 0.735 | {summary['rtac_hinf']['gamma']:.5g} |" in report
 
 
-def test_two_clean_runs_are_byte_identical(built, tmp_path):
-    second = make_workspace(tmp_path / "run2")
-    run_snakemake(second)
-    first_digests, second_digests = digests(built), digests(second)
-    assert first_digests.keys() == second_digests.keys()
-    differing = [k for k in first_digests if first_digests[k] != second_digests[k]]
-    assert differing == []
-    assert "results/summary.json" in first_digests and "figures/fig6_2.pdf" in first_digests
+def dry_run_jobs(workspace: Path) -> dict:
+    """``{rule: number of jobs}`` that ``snakemake -n`` would run (its "Job stats" table); {} for none."""
+    proc = run_snakemake(workspace, "-n")
+    lines = proc.stdout.splitlines()
+    if "Job stats:" not in lines:
+        assert "Nothing to be done" in proc.stdout + proc.stderr, proc.stdout[-2000:]
+        return {}
+    rows = lines[lines.index("Job stats:") + 3:]
+    jobs = {}
+    for row in rows:
+        name, _, count = row.rpartition(" ")
+        if name.strip() == "total":
+            break
+        jobs[name.strip()] = int(count)
+    return jobs
+
+
+def test_a_second_run_does_nothing(built):
+    assert dry_run_jobs(built) == {}
+
+
+# The jobs that depend on synthesis/polytopic.py: the script importing it, and what uses its outputs.
+POLYTOPIC_DEPENDANTS = {"polytopic_synthesis": 1, "manip_lpv_simulation": 2, "plot_manip_lpv": 2, "summary": 1,
+                        "reproduction_report": 1, "all": 1}
+
+
+def test_touching_a_library_file_reruns_exactly_its_dependants(built):
+    """Editing the polytopic kernel reruns the polytopic jobs and their figures, not e.g. Figure B.1."""
+    path = built / "src" / "lmicontrol" / "synthesis" / "polytopic.py"
+    stat = path.stat()
+    try:
+        os.utime(path)                                   # newer than every output
+        jobs = dry_run_jobs(built)
+        assert jobs == POLYTOPIC_DEPENDANTS
+        assert "plot_figB_1" not in jobs and "hinf_synthesis" not in jobs
+    finally:
+        os.utime(path, ns=(stat.st_atime_ns, stat.st_mtime_ns))
+    assert dry_run_jobs(built) == {}
+
+
+def test_changing_a_config_section_reruns_exactly_its_readers(built):
+    """A changed setting of one simulation reruns that simulation, its figure and the summary only."""
+    cfg = built / "config" / "config.yaml"
+    text = cfg.read_text()
+    marker = "    nonlinear:             # Figure 5.26: (0, 0) to (30, 60) deg, p = p(x) measured\n"
+    assert marker in text
+    i = text.index(marker) + len(marker)
+    j = text.index("      t_final: 10.0\n", i)
+    try:
+        cfg.write_text(text[:j] + "      t_final: 9.0\n" + text[j + len("      t_final: 10.0\n"):])
+        assert dry_run_jobs(built) == {"manip_lpv_simulation": 1, "plot_manip_lpv": 1, "summary": 1,
+                                       "reproduction_report": 1, "all": 1}
+    finally:
+        cfg.write_text(text)
+    assert dry_run_jobs(built) == {}
+
+
+# A rerun in place of every job of these rules and all that depends on them: plants, one synthesis of
+# each method except the slow polytopic one, simulations, every kind of figure, summary and report.
+RERUN_SUBSET = ["manipulator_determinant", "rtac_linearize_open_loop", "rtac_hinf_plant", "missile_gs_plant",
+                "diagram", "table", "environment"]
+
+
+def test_rerunning_a_subset_gives_identical_bytes(built):
+    """Determinism without a second full run: the jobs rerun here reproduce their files byte for byte
+    (the other files are the first run's; tests/reference/summary.json pins the numbers)."""
+    before = digests(built)
+    run_snakemake(built, "--forcerun", *RERUN_SUBSET)
+    after = digests(built)
+    assert after.keys() == before.keys()
+    assert [k for k in before if before[k] != after[k]] == []
+    assert "results/summary.json" in before and "figures/fig6_2.pdf" in before
+    assert dry_run_jobs(built) == {}
 
 
 def test_single_figure_target_builds_only_what_it_needs(tmp_path):

@@ -207,7 +207,7 @@ def test_quadratic_stability_infeasible_cases():
 
 
 # ----------------------------------------------------------------------------- manipulator 5.4.3 regression
-def test_manipulator_two_vertex_lmis_certified_and_controller_verified():
+def test_manipulator_two_vertex_lmis_certified_and_controller_verified(config):
     """Regression: two vertices of the 5.4.3 problem used to stop Clarabel with NumericalError at its
     first iteration (kernel settings); with dynamic regularization off they give certified points.
 
@@ -217,8 +217,10 @@ def test_manipulator_two_vertex_lmis_certified_and_controller_verified():
     with SLICOT's H-infinity norm.
     """
     from lmicontrol.synthesis.hinf_lmi import _Scaled, _balance_states
-    from lmicontrol.synthesis.polytopic import _PolytopicRSLmis, manipulator_polytopic_problem
-    system, nmeas, ncon = manipulator_polytopic_problem()
+    from lmicontrol.cases import manipulator
+    from lmicontrol.synthesis.polytopic import _PolytopicRSLmis
+    problem = manipulator.problem(config, "manip_lpv")
+    system, nmeas, ncon = problem.plant, problem.nmeas, problem.ncon
     plant, report = descriptor_to_polytopic(system, nmeas, ncon, n_check=20)
     corners = box_corners(system.box)
     idx = [0, 1]                               # p = (-1.2, -6, -6) and (-1.2, -6, +6)

@@ -4,7 +4,8 @@ import pytest
 import control
 
 from lmicontrol.analysis.responses import settling_time, step_response_traces, bandwidth_crossing
-from lmicontrol.trajectories import damped_spiral, piecewise_linear, missile_trajectories
+from lmicontrol.cases import missile
+from lmicontrol.trajectories import damped_spiral, piecewise_linear
 from lmicontrol.interconnect import disturbance_closed_loop
 from lmicontrol.errors import ConfigError
 from lmicontrol.pipeline import config_sections, sweep_values, figure_tag
@@ -34,7 +35,7 @@ def test_bandwidth_crossing():
 
 
 def test_missile_trajectory_1_section_7_3_2(config):
-    trajectories = missile_trajectories(config["designs"]["missile_gs"])
+    trajectories = missile.trajectories(config["designs"]["missile_gs"])
     z, m = trajectories["trajectory_1"](np.array([0.0, 0.1]))
     np.testing.assert_allclose(z, [2.25 + 1.70, 2.25 + 1.70 * np.exp(-0.4) * np.cos(2.0)])
     np.testing.assert_allclose(m, [50.0, 50 + 49 * np.exp(-0.4) * np.sin(2.0)])

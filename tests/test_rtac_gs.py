@@ -24,7 +24,7 @@ import yaml
 
 from lmicontrol.errors import InfeasibleError, SolverError, VerificationError
 from lmicontrol.lft import theta_matrix, upper_lft, lower_lft
-from lmicontrol.lpv_plants import rtac_lft_plant
+from lmicontrol.cases import rtac as rtac_case
 from lmicontrol.models.rtac import RTACParameters
 from lmicontrol.synthesis import lft_gain_scheduling as gs
 from lmicontrol.synthesis.lft_gain_scheduling import LFTSynthesisOptions, lft_gain_scheduled_hinf
@@ -37,8 +37,8 @@ SEED = 20021
 
 
 @pytest.fixture(scope="module")
-def rtac():
-    return rtac_lft_plant()
+def rtac(config):
+    return rtac_case.lft_plant(config, noise="both")
 
 
 @pytest.fixture(scope="module")
@@ -184,21 +184,21 @@ def test_exhausted_ladder_reports_every_rung(rtac):
 
 
 @pytest.mark.parametrize("noise, m1", [("both", 3), ("theta", 2), ("z", 2), ("common", 2)])
-def test_noise_readings(noise, m1):
+def test_noise_readings(config, noise, m1):
     """Readings of the missing Figures 6.8-6.9: the thesis states m1 = p1 (= 2) -> one noise channel."""
-    dp = rtac_lft_plant(noise=noise)
+    dp = rtac_case.lft_plant(config, noise=noise)
     parts = gs.partition_lft_plant(dp.plant, dp.block_sizes, dp.nmeas, dp.ncon)
     assert (parts["m1"], parts["p1"], parts["p2"], parts["m2"]) == (m1, 2, 2, 1)
     assert np.linalg.matrix_rank(parts["D21"]) == (2 if noise == "both" else 1)
     assert dp.info["noise"] == noise
 
 
-def test_single_noise_on_theta_also_verified():
+def test_single_noise_on_theta_also_verified(config):
     """m1 = p1 = 2 with the noise on theta only: the same ladder ends on a verified controller.
 
     Measured: rungs 1.1-3 fail (unstable at p1 = 0.1, or norm > gamma at 1.5), 4 passes.
     """
-    dp = rtac_lft_plant(noise="theta")
+    dp = rtac_case.lft_plant(config, noise="theta")
     res = lft_gain_scheduled_hinf(dp.plant, dp.block_sizes, dp.nmeas, dp.ncon, seed=SEED,
                                   **RTAC_GS_OPTIONS)
     assert res.gamma_lmi == pytest.approx(4.45, rel=0.01)

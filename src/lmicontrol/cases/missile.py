@@ -17,7 +17,7 @@ from ..trajectories import damped_spiral, piecewise_linear
 from ..weights import Weight
 from . import DesignProblem, design_section, design_weights, lft_design_problem
 
-__all__ = ["DESIGNS", "SECTIONS", "model", "problem", "missile_lft_plant", "trajectories"]
+__all__ = ["DESIGNS", "SECTIONS", "model", "lft_plant", "problem", "missile_lft_plant", "trajectories"]
 
 #: Design ids built here.
 DESIGNS = ("missile_gs",)
@@ -33,6 +33,12 @@ def model(config) -> MissileModel:
     return MissileModel(bounds["Z_alpha"], bounds["M_alpha"])
 
 
+def lft_plant(config) -> LPVDesignPlant:
+    """The LFT plant of section 7.3 (:func:`missile_lft_plant`): box of section 7.2, weights (7.3.2)-(7.3.3)."""
+    weights = design_weights(config, "missile_gs")
+    return missile_lft_plant(model(config), weights["W1"], weights["W2"])
+
+
 def problem(config, design_id: str = "missile_gs") -> DesignProblem:
     """The LFT problem of section 7.3: plant (4.3.8) of :func:`missile_lft_plant` from the config.
 
@@ -45,8 +51,7 @@ def problem(config, design_id: str = "missile_gs") -> DesignProblem:
     if design["method"] != "lft":
         raise ConfigError(f"config.yaml: designs/{design_id}/method is {design['method']!r}, but the missile plant "
                           "is built for the 'lft' synthesis")
-    weights = design_weights(config, design_id)
-    plant = missile_lft_plant(model(config), weights["W1"], weights["W2"])
+    plant = lft_plant(config)
     return lft_design_problem(design_id, plant, dict(design["synthesis"]),
                               "LFT plant (4.3.8): inputs [w_theta, r, delta_m], outputs [z_theta, z1, z2, e, q]")
 

@@ -20,8 +20,8 @@ from ..models.rtac import RTAC, RTACParameters
 from ..weights import Weight
 from . import DesignProblem, design_section, design_weights, lft_design_problem
 
-__all__ = ["DESIGNS", "SECTIONS", "model", "problem", "hinf_problem", "gs_box", "gs_problem", "rtac_lft_plant",
-           "open_loop_plant", "check_parameters", "impulse_initial_state"]
+__all__ = ["DESIGNS", "SECTIONS", "model", "problem", "hinf_problem", "gs_box", "lft_plant", "gs_problem",
+           "rtac_lft_plant", "open_loop_plant", "check_parameters", "impulse_initial_state"]
 
 #: Design ids built here.
 DESIGNS = ("rtac_hinf", "rtac_gs")
@@ -86,6 +86,17 @@ def gs_box(config) -> ParameterBox:
     return ParameterBox(names, tuple(bounds[n][0] for n in names), tuple(bounds[n][1] for n in names))
 
 
+def lft_plant(config, noise: str | None = None) -> LPVDesignPlant:
+    """The LFT plant of section 6.4 (:func:`rtac_lft_plant`) from the config.
+
+    Table 6.1 model, box of Table 6.2, weights ``designs/rtac_gs/weights`` and the
+    noise reading ``designs/rtac_gs/noise`` (or ``noise``, to compare readings).
+    """
+    weights = design_weights(config, "rtac_gs")
+    noise = design_section(config, "rtac_gs")["noise"] if noise is None else noise
+    return rtac_lft_plant(model(config), gs_box(config), weights["W3"], weights["Wn"], noise)
+
+
 def gs_problem(config) -> DesignProblem:
     """LFT problem of section 6.4 (:func:`rtac_lft_plant`) from the config.
 
@@ -95,8 +106,7 @@ def gs_problem(config) -> DesignProblem:
     if design["method"] != "lft":
         raise ConfigError(f"config.yaml: designs/rtac_gs/method is {design['method']!r}, but the rtac_gs plant "
                           "is built for the 'lft' synthesis")
-    weights = design_weights(config, "rtac_gs")
-    plant = rtac_lft_plant(model(config), gs_box(config), weights["W3"], weights["Wn"], design["noise"])
+    plant = lft_plant(config)
     return lft_design_problem("rtac_gs", plant, dict(design["synthesis"]),
                               f"LFT plant (4.3.8): inputs [w_theta, {', '.join(plant.info['w'])}, N], "
                               "outputs [z_theta, W3 theta, W3 z, theta, z]")
