@@ -66,7 +66,7 @@ def test_typed_controllers_round_trip(tmp_path):
     assert back.kind == "lti" and back.metadata["n_y"] == 2
     np.testing.assert_array_equal(back.frozen(None).B, lti.system.B)
     mat = loadmat(tmp_path / "k.mat")
-    assert set(mat) >= {"A", "B", "C", "D", "gamma", "feedback"} and float(mat["gamma"]) == 0.9
+    assert set(mat) >= {"A", "B", "C", "D", "gamma", "feedback"} and mat["gamma"].item() == 0.9
 
     lft = _lft_controller()
     write_controller(tmp_path / "lft.npz", lft)

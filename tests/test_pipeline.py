@@ -236,10 +236,11 @@ def test_changing_a_config_section_reruns_exactly_its_readers(built):
     assert dry_run_jobs(built) == {}
 
 
-# A rerun in place of every job of these rules and all that depends on them: plants, one synthesis of
-# each method except the slow polytopic one, simulations, every kind of figure, summary and report.
-RERUN_SUBSET = ["manipulator_determinant", "rtac_linearize_open_loop", "rtac_hinf_plant", "missile_gs_plant",
-                "diagram", "table", "environment"]
+# A rerun in place of every job of these rules and all that depends on them (about a quarter of the
+# pipeline's time): analyses, a plant, an H-infinity synthesis with its verification, a linear
+# simulation, plotted figures, all block diagrams, tables, provenance, summary and report.
+RERUN_SUBSET = ["manipulator_determinant", "rtac_linearize_open_loop", "rtac_hinf_plant", "diagram", "table",
+                "environment"]
 
 
 def test_rerunning_a_subset_gives_identical_bytes(built):

@@ -4,7 +4,7 @@ from pathlib import Path
 import pytest
 
 from lmicontrol.cases import manipulator, missile, rtac
-from lmicontrol.errors import UndeclaredConfigError
+from lmicontrol.errors import ConfigError, UndeclaredConfigError
 from lmicontrol.pipeline import (check_library_inputs, config_sections, declared_config, designs_with_method,
                                  figures_drawn_by, library_sources, lookup)
 
@@ -39,7 +39,7 @@ def test_config_sections_with_wildcards_and_missing_paths(config):
     assert callable(sections)
     assert sections(_Wildcards(design="missile_gs")) == {
         "designs/missile_gs/synthesis": {"frequency_scale": 100.0}, "numerics/random_seed": 20021}
-    with pytest.raises(Exception, match="no section 'designs/nope'"):
+    with pytest.raises(ConfigError, match="no section 'designs/nope' \\(looking up 'designs/nope/weights'\\)"):
         lookup(config, "designs/nope/weights")
 
 
@@ -95,7 +95,7 @@ class _Rule:
 def test_check_library_inputs_names_the_rule_that_forgets_them():
     needed = library_sources(REPO / "workflow" / "scripts" / "summary.py")
     check_library_inputs([_Rule("summary", "../scripts/summary.py", list(needed) + ["results/a.json"])])
-    with pytest.raises(Exception, match="summary"):
+    with pytest.raises(ConfigError, match="summary"):
         check_library_inputs([_Rule("summary", "../scripts/summary.py", ["results/a.json"])])
 
 

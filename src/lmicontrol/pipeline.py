@@ -110,10 +110,10 @@ def setup_script(snakemake) -> ConfigView:
 
 def lookup(config, path: str):
     """The config value at ``"a/b/c"``; :class:`ConfigError` naming the path if it does not exist."""
-    node = config
-    for key in path.split("/"):
+    node, keys = config, path.split("/")
+    for i, key in enumerate(keys):
         if isinstance(node, dict) and key not in node:
-            raise ConfigError(f"config.yaml has no section '{path}'")
+            raise ConfigError(f"config.yaml has no section '{'/'.join(keys[:i + 1])}' (looking up '{path}')")
         node = node[key]
     return node
 
