@@ -205,16 +205,22 @@ POLYTOPIC_DEPENDANTS = {"polytopic_synthesis": 1, "manip_lpv_simulation": 2, "pl
                         "reproduction_report": 1, "all": 1}
 
 
-def test_touching_a_library_file_reruns_exactly_its_dependants(built):
-    """Editing the polytopic kernel reruns the polytopic jobs and their figures, not e.g. Figure B.1."""
+def test_editing_a_library_file_reruns_exactly_its_dependants(built):
+    """Editing the polytopic kernel reruns the polytopic jobs and their figures, not e.g. Figure B.1.
+
+    Snakemake compares the checksums of changed inputs: a touch without an edit reruns nothing.
+    """
     path = built / "src" / "lmicontrol" / "synthesis" / "polytopic.py"
-    stat = path.stat()
+    text, stat = path.read_text(), path.stat()
     try:
-        os.utime(path)                                   # newer than every output
+        os.utime(path)                                   # newer than every output, same content
+        assert dry_run_jobs(built) == {}
+        path.write_text(text + "\n# an edit\n")
         jobs = dry_run_jobs(built)
         assert jobs == POLYTOPIC_DEPENDANTS
         assert "plot_figB_1" not in jobs and "hinf_synthesis" not in jobs
     finally:
+        path.write_text(text)
         os.utime(path, ns=(stat.st_atime_ns, stat.st_mtime_ns))
     assert dry_run_jobs(built) == {}
 
