@@ -79,7 +79,7 @@ rule diagram:
     wildcard_constraints:
         tag=figures_drawn_by("diagram"),
     params:
-        figure=lambda wildcards: FIGURES[wildcards.tag],
+        figure=lambda wildcards: {"options": FIGURES[wildcards.tag].get("options", {})},   # not the caption
         config=lambda wildcards: config_sections(*diagram_sections(FIGURES[wildcards.tag]), "plots/dpi"),
     log:
         "logs/{tag}.log",
