@@ -8,7 +8,7 @@ Cases: mu bounds of random complex matrices for an all-full structure (fast
 path: Osborne + BFGS + power iteration) and for the block layout of thesis
 5.4.2 (two repeated 2x2 scalars, treated as complex, a 2x2 full block and a
 performance block: LMI path); a 100-point frequency sweep; a worst-case gain
-curve point; and the D-K iteration of ``tests/test_dk_iteration.py``.
+curve point; and the D-K iteration of ``tests/unit/test_dk_iteration.py``.
 """
 from __future__ import annotations
 

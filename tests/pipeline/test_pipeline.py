@@ -20,7 +20,7 @@ import numpy as np
 import pytest
 import yaml
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 PIPELINE_FILES = ["Snakefile", "workflow", "config", "src"]
 pytestmark = pytest.mark.slow
 

@@ -29,7 +29,7 @@ from lmicontrol.models.rtac import RTACParameters
 from lmicontrol.synthesis import lft_gain_scheduling as gs
 from lmicontrol.synthesis.lft_gain_scheduling import LFTSynthesisOptions, lft_gain_scheduled_hinf
 
-CONFIG = Path(__file__).resolve().parents[1] / "config" / "config.yaml"
+CONFIG = Path(__file__).resolve().parents[2] / "config" / "config.yaml"
 # The options of config/config.yaml designs/rtac_gs/synthesis (checked below) + the pipeline seed.
 RTAC_GS_OPTIONS = dict(scaling_form="thesis", gamma_ladder=[1.1, 1.25, 1.5, 2.0, 2.5, 3.0, 4.0],
                        frequency_scale=10.0)

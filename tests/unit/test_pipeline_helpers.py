@@ -8,7 +8,7 @@ from lmicontrol.errors import ConfigError, UndeclaredConfigError
 from lmicontrol.pipeline import (check_library_inputs, config_sections, declared_config, designs_with_method,
                                  figures_drawn_by, library_sources, lookup)
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 SCRIPTS = REPO / "workflow" / "scripts"
 
 
