@@ -34,6 +34,9 @@ $defs:
   weights:
     type: object
     additionalProperties: {$ref: "#/$defs/weight"}
+  method:
+    description: synthesis method of a design; selects the synthesis rule of the pipeline
+    enum: [hinf_lmi, lft, polytopic, dk, lpv_grid]
 
 properties:
   numerics:
@@ -120,9 +123,10 @@ properties:
     properties:
       rtac_lpv:
         type: object
-        required: [rate_model, include_frozen, rate_bounds, bases, synthesis, check, simulation_table,
+        required: [method, rate_model, include_frozen, rate_bounds, bases, synthesis, check, simulation_table,
                    lower_bound_grid, rate_sweep]
         properties:
+          method: {$ref: "#/$defs/method"}
           rate_model: {enum: [identity, bounds, none]}
           include_frozen: {type: boolean}
           rate_bounds:
@@ -176,8 +180,9 @@ properties:
         additionalProperties: false
       manip_lpv:
         type: object
-        required: [weights, synthesis, lpv_step, nonlinear]
+        required: [method, weights, synthesis, lpv_step, nonlinear]
         properties:
+          method: {$ref: "#/$defs/method"}
           weights: {$ref: "#/$defs/weights"}
           synthesis:
             type: object
@@ -214,5 +219,7 @@ properties:
         additionalProperties: false
     additionalProperties:
       type: object
+      required: [method]
       properties:
+        method: {$ref: "#/$defs/method"}
         weights: {$ref: "#/$defs/weights"}

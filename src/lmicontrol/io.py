@@ -1,87 +1,20 @@
-"""Writing results atomically: nothing half-written is ever left in ``results/``.
+"""Typed objects on disk: state-space systems, design plants and controllers (format: ``results/README.md``).
 
-Every writer writes to a temporary file in the destination folder and renames
-it into place (``os.replace`` is atomic on POSIX), so a crash or an exception
-leaves either the old file or no file.
+Built on the atomic, deterministic writers of :mod:`lmicontrol.files` (re-exported
+here): a crash or an exception leaves either the old file or no file.
 """
 from __future__ import annotations
 
-import contextlib
 import json
-import os
-import tempfile
-from pathlib import Path
 
 import numpy as np
 
+from .files import (atomic_path, read_json, read_yaml, to_jsonable, write_json, write_mat, write_npz,
+                    write_text)
 
-@contextlib.contextmanager
-def atomic_path(path, suffix: str | None = None):
-    """Yield a temporary path next to ``path``; rename it to ``path`` only on success."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=suffix or path.suffix, dir=path.parent)
-    os.close(fd)
-    try:
-        yield Path(tmp)
-        os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(FileNotFoundError):
-            os.unlink(tmp)
-        raise
-
-
-def _to_jsonable(obj):
-    if isinstance(obj, dict):
-        return {str(k): _to_jsonable(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_to_jsonable(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return _to_jsonable(obj.tolist())
-    if isinstance(obj, (np.floating,)):
-        return float(obj)
-    if isinstance(obj, (np.integer,)):
-        return int(obj)
-    if isinstance(obj, (np.bool_,)):
-        return bool(obj)
-    if isinstance(obj, float) and not np.isfinite(obj):
-        return None
-    return obj
-
-
-def write_json(path, data) -> None:
-    """Write ``data`` as sorted, indented JSON (deterministic bytes)."""
-    with atomic_path(path) as tmp:
-        tmp.write_text(json.dumps(_to_jsonable(data), indent=2, sort_keys=True) + "\n", encoding="utf-8")
-
-
-def read_json(path):
-    return json.loads(Path(path).read_text(encoding="utf-8"))
-
-
-def write_text(path, text: str) -> None:
-    with atomic_path(path) as tmp:
-        tmp.write_text(text, encoding="utf-8")
-
-
-def write_npz(path, **arrays) -> None:
-    """``numpy.savez`` (uncompressed, deterministic) to ``path`` atomically."""
-    with atomic_path(path, suffix=".npz") as tmp:
-        with open(tmp, "wb") as fh:
-            np.savez(fh, **arrays)
-
-
-def write_mat(path, data: dict) -> None:
-    """MATLAB/Octave ``.mat`` file (scipy.io.savemat) written atomically."""
-    from scipy.io import savemat
-    with atomic_path(path, suffix=".mat") as tmp:
-        savemat(tmp, data)
-        # scipy stamps the 116-byte descriptive header with the current time;
-        # overwrite it with a fixed text so that two runs give identical bytes.
-        raw = bytearray(tmp.read_bytes())
-        header = b"MATLAB 5.0 MAT-file, written by lmicontrol"
-        raw[:116] = header.ljust(116, b" ")
-        tmp.write_bytes(bytes(raw))
+__all__ = ["atomic_path", "read_json", "read_yaml", "write_json", "write_mat", "write_npz", "write_text",
+           "write_statespace", "read_statespace", "write_affine_system", "read_affine_system", "write_plant",
+           "write_controller", "read_controller", "controller_kind"]
 
 
 def write_statespace(path, sys, **metadata) -> None:
@@ -96,7 +29,7 @@ def write_statespace(path, sys, **metadata) -> None:
             meta.setdefault(attr, list(labels))
     write_npz(path, A=np.asarray(sys.A, float), B=np.asarray(sys.B, float),
               C=np.asarray(sys.C, float), D=np.asarray(sys.D, float),
-              metadata=np.array(json.dumps(_to_jsonable(meta), sort_keys=True)))
+              metadata=np.array(json.dumps(to_jsonable(meta), sort_keys=True)))
 
 
 def read_statespace(path):
@@ -119,7 +52,7 @@ def write_affine_system(path, system, **metadata) -> None:
                 parameter_lower=list(system.box.lower), parameter_upper=list(system.box.upper))
     write_npz(path, system_matrix=system.system_matrix, system_terms=np.stack(system.system_terms),
               descriptor=system.descriptor, descriptor_terms=np.stack(system.descriptor_terms),
-              metadata=np.array(json.dumps(_to_jsonable(meta), sort_keys=True)))
+              metadata=np.array(json.dumps(to_jsonable(meta), sort_keys=True)))
 
 
 def read_affine_system(path):
@@ -133,3 +66,81 @@ def read_affine_system(path):
             n_states=meta["n_states"], box=box, descriptor=data["descriptor"],
             descriptor_terms=list(data["descriptor_terms"]))
     return system, meta
+
+
+def write_plant(path, problem) -> None:
+    """Cache the plant of a :class:`~lmicontrol.cases.DesignProblem` with its ``metadata``.
+
+    A descriptor LPV plant (``method: polytopic``) goes through
+    :func:`write_affine_system` (with ``nmeas``, ``ncon``), any state-space plant
+    (H-infinity, LFT) through :func:`write_statespace`.
+    """
+    if hasattr(problem.plant, "system_matrix"):
+        write_affine_system(path, problem.plant, nmeas=problem.nmeas, ncon=problem.ncon, **problem.metadata)
+    else:
+        write_statespace(path, problem.plant, **problem.metadata)
+
+
+# ----------------------------------------------------------------------------- typed controllers
+def write_controller(path, controller, mat_path=None) -> None:
+    """Cache a typed controller (:mod:`lmicontrol.controllers`) as ``.npz``, and as ``.mat`` if ``mat_path``.
+
+    LTI and LFT controllers are written by :func:`write_statespace` (arrays
+    ``A, B, C, D`` and the JSON ``metadata``); polytopic ones as the stacked vertex
+    arrays ``A, B, C, D`` (vertex first), ``corners`` and ``metadata`` (format:
+    ``results/README.md``).  The ``.mat`` file holds the same arrays and the
+    kind's scalar entries (``gamma``, ``feedback``, partition, box).
+    """
+    if controller.kind in ("lti", "lft"):
+        write_statespace(path, controller.system, **controller.metadata)
+    elif controller.kind == "polytopic":
+        write_npz(path, **controller.arrays(),
+                  metadata=np.array(json.dumps(to_jsonable(controller.metadata), sort_keys=True)))
+    else:
+        raise ValueError(f"write_controller: unknown controller kind {controller.kind!r}")
+    if mat_path is not None:
+        write_mat(mat_path, controller.mat_contents())
+
+
+def controller_kind(arrays: set, metadata: dict) -> str:
+    """The kind of a stored controller: ``metadata["kind"]`` if present, else from the content.
+
+    ``"polytopic"`` when there is a ``corners`` array, ``"lft"`` when the metadata has
+    ``block_sizes``, otherwise ``"lti"`` (the files written so far carry no ``kind`` key).
+    """
+    if "kind" in metadata:
+        return metadata["kind"]
+    if "corners" in arrays:
+        return "polytopic"
+    return "lft" if "block_sizes" in metadata else "lti"
+
+
+def read_controller(path):
+    """Inverse of :func:`write_controller`: an :class:`~lmicontrol.controllers.LTI`,
+    :class:`~lmicontrol.controllers.LFTScheduled` or :class:`~lmicontrol.controllers.Polytopic`.
+
+    Raises
+    ------
+    ConfigError
+        If the file is not a controller of a known kind (or lacks the entries of its kind).
+    """
+    import control
+    from .controllers import LTI, LFTScheduled, Polytopic, box_from_metadata
+    from .errors import ConfigError
+    with np.load(path, allow_pickle=False) as data:
+        meta = json.loads(str(data["metadata"])) if "metadata" in data else {}
+        arrays = {key: data[key] for key in data.files if key != "metadata"}
+    missing = [key for key in "ABCD" if key not in arrays]
+    if missing:
+        raise ConfigError(f"{path}: not a controller file (no arrays {missing})")
+    kind = controller_kind(set(arrays), meta)
+    if kind == "lti":
+        return LTI(control.ss(arrays["A"], arrays["B"], arrays["C"], arrays["D"]), metadata=meta)
+    if kind == "lft":
+        if "block_sizes" not in meta:
+            raise ConfigError(f"{path}: LFT controller without 'block_sizes' in its metadata")
+        return LFTScheduled(control.ss(arrays["A"], arrays["B"], arrays["C"], arrays["D"]), list(meta["block_sizes"]),
+                            box_from_metadata(meta), metadata=meta)
+    if kind == "polytopic":
+        return Polytopic(arrays["A"], arrays["B"], arrays["C"], arrays["D"], box_from_metadata(meta), metadata=meta)
+    raise ConfigError(f"{path}: unknown controller kind {kind!r} (lti, lft or polytopic)")

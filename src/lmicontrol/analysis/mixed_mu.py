@@ -1327,7 +1327,7 @@ def write_certificate(path, response: MixedMuFrequencyResponse, sys=None) -> Pat
     if sys is not None:
         A, B, C, D = control.ssdata(_check_system(sys, bs))
         data.update(A=A, B=B, C=C, Dss=D)
-    from ..io import write_npz
+    from ..files import write_npz
     path = Path(path)
     write_npz(path, **data)            # atomic, deterministic bytes
     return path

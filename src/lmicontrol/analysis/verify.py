@@ -33,6 +33,7 @@ import numpy as np
 import control
 
 from ..errors import VerificationError
+from ..interconnect import closed_loop, partition_plant
 from .norms import hamiltonian_matrix, hinf_norm, hinf_norm_hamiltonian, spectral_abscissa
 
 __all__ = ["closed_loop", "verify_controller", "partition_plant", "frequency_sweep_norm", "VerifyOptions"]
@@ -69,85 +70,6 @@ class VerifyOptions:
             raise ValueError("VerifyOptions: crosscheck must be a bool or 'corners', 'all', 'none'")
         if int(self.n_points) != self.n_points or self.n_points < 0:
             raise ValueError(f"VerifyOptions: n_points must be a non-negative integer, got {self.n_points}")
-
-
-def partition_plant(P, nmeas: int, ncon: int):
-    """Split a generalized plant into its blocks.
-
-    Returns
-    -------
-    dict
-        Keys ``A, B1, B2, C1, C2, D11, D12, D21, D22`` (numpy arrays) and the
-        sizes ``n, m1, m2, p1, p2`` (``m2 = ncon``, ``p2 = nmeas``).
-
-    Raises
-    ------
-    ValueError
-        If ``nmeas``/``ncon`` are not between 1 and the number of outputs/inputs.
-    """
-    A, B, C, D = control.ssdata(P)
-    p, m = D.shape
-    if not (0 < ncon <= m) or not (0 < nmeas <= p):
-        raise ValueError(f"partition_plant: need 0 < ncon <= {m} and 0 < nmeas <= {p}, "
-                         f"got ncon={ncon}, nmeas={nmeas}")
-    m1, p1 = m - ncon, p - nmeas
-    return dict(A=A, B1=B[:, :m1], B2=B[:, m1:], C1=C[:p1], C2=C[p1:],
-                D11=D[:p1, :m1], D12=D[:p1, m1:], D21=D[p1:, :m1], D22=D[p1:, m1:],
-                n=A.shape[0], m1=m1, m2=ncon, p1=p1, p2=nmeas)
-
-
-def closed_loop(P, K, nmeas: int, ncon: int) -> control.StateSpace:
-    """Lower LFT ``F_l(P, K)`` with positive feedback ``u = K y``.
-
-    Parameters
-    ----------
-    P : control.StateSpace
-        Generalized plant, inputs ``[w, u]``, outputs ``[z, y]``.
-    K : control.StateSpace or array_like
-        Controller with ``nmeas`` inputs and ``ncon`` outputs (a static gain
-        matrix of shape ``(ncon, nmeas)`` is accepted).
-    nmeas, ncon : int
-        Number of measurements ``y`` (last outputs of ``P``) and controls
-        ``u`` (last inputs of ``P``).
-
-    Returns
-    -------
-    control.StateSpace
-        Closed loop from ``w`` to ``z``; state ``[x_P; x_K]`` (full, non-minimal
-        realization, so that it certifies internal stability).
-
-    Raises
-    ------
-    ValueError
-        On dimension mismatch or an ill-posed loop (``I - D22 DK`` singular).
-    """
-    pp = partition_plant(P, nmeas, ncon)
-    if isinstance(K, control.StateSpace) or isinstance(K, control.TransferFunction):
-        AK, BK, CK, DK = control.ssdata(K)
-    else:
-        DK = np.atleast_2d(np.asarray(K, float))
-        AK = np.zeros((0, 0)); BK = np.zeros((0, DK.shape[1])); CK = np.zeros((DK.shape[0], 0))
-    if DK.shape != (ncon, nmeas):
-        raise ValueError(f"closed_loop: controller must have {nmeas} inputs and {ncon} outputs, "
-                         f"got {DK.shape[1]} inputs and {DK.shape[0]} outputs")
-    A, B1, B2, C1, C2 = pp["A"], pp["B1"], pp["B2"], pp["C1"], pp["C2"]
-    D11, D12, D21, D22 = pp["D11"], pp["D12"], pp["D21"], pp["D22"]
-    # Solve u = DK y + CK xK, y = C2 x + D21 w + D22 u  ->  u = E (DK C2 x + CK xK + DK D21 w)
-    Fm = np.eye(ncon) - DK @ D22
-    if np.linalg.cond(Fm) > 1e12:
-        raise ValueError("closed_loop: feedback loop is ill-posed (I - DK D22 is singular)")
-    E = np.linalg.inv(Fm)
-    Ux = E @ DK @ C2          # u = Ux x + Uk xK + Uw w
-    Uk = E @ CK
-    Uw = E @ DK @ D21
-    Yx = C2 + D22 @ Ux        # y = Yx x + Yk xK + Yw w
-    Yk = D22 @ Uk
-    Yw = D21 + D22 @ Uw
-    Acl = np.block([[A + B2 @ Ux, B2 @ Uk], [BK @ Yx, AK + BK @ Yk]])
-    Bcl = np.vstack([B1 + B2 @ Uw, BK @ Yw])
-    Ccl = np.hstack([C1 + D12 @ Ux, D12 @ Uk])
-    Dcl = D11 + D12 @ Uw
-    return control.ss(Acl, Bcl, Ccl, Dcl)
 
 
 def frequency_sweep_norm(sys, n_grid: int = 600, refine: int = 60, extra_frequencies=()) -> float:

@@ -8,18 +8,19 @@ from pathlib import Path
 
 import pytest
 
-PACKAGE = Path(__file__).resolve().parents[1] / "src" / "lmicontrol"
+PACKAGE = Path(__file__).resolve().parents[2] / "src" / "lmicontrol"
 
 # lowest first; a module belongs to the layer of its first path component
 LAYERS = [
-    ("core", {"errors", "options", "lmi", "reproducibility"}),
+    ("core", {"errors", "files", "reproducibility", "provenance", "options", "lmi"}),
     ("models", {"models"}),
-    ("systems", {"weights", "interconnect", "lft", "trajectories", "io"}),
+    ("systems", {"weights", "interconnect", "lft", "lpv_plants", "trajectories"}),
     ("analysis", {"analysis"}),
     ("synthesis", {"synthesis"}),
     ("simulation", {"simulation"}),
-    ("presentation", {"plotting", "diagrams", "report"}),
+    ("typed objects", {"controllers", "io"}),
     ("cases", {"cases"}),
+    ("presentation", {"plotting", "diagrams", "report"}),
     ("glue", {"config", "pipeline"}),
 ]
 RANK = {name: i for i, (_, names) in enumerate(LAYERS) for name in names}
@@ -81,7 +82,7 @@ def test_imports_respect_layers_and_privacy(path):
     for mod, names in _imports(path):
         there = _layer(mod)
         if there in RANK and RANK[there] > RANK[here]:
-            bad.append(f"{mod} (layer {there!r} above {here!r})")
+            bad.append(f"{mod} (layer {LAYERS[RANK[there]][0]!r} above {LAYERS[RANK[here]][0]!r})")
         if mod != _dotted(path):
             bad += [f"{mod}.{n} (private name)" for n in names if n.startswith("_")]
         if any(part.startswith("_") and not part.startswith("__") for part in mod.split(".")):
