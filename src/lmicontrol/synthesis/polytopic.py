@@ -84,7 +84,7 @@ __all__ = [
     "PolytopicPlant", "PolytopicHinfResult", "DescriptorCoverReport",
     "parameter_box", "box_corners", "polytopic_coordinates", "polytopic_plant_from_affine",
     "polytopic_hinf", "PolytopicOptions", "descriptor_to_polytopic", "descriptor_closed_loop_vertices",
-    "manipulator_polytopic_problem", "polytopic_controller_matrices",
+    "polytopic_controller_matrices",
 ]
 
 
@@ -869,56 +869,3 @@ def descriptor_closed_loop_vertices(system: AffineParameterDependentSystem, resu
         Es.append(Ecl)
         As.append(Acl)
     return Es, As
-
-
-# --------------------------------------------------------------------------- manipulator example (5.4.3)
-def manipulator_polytopic_problem(manipulator=None, time_constant: float = 0.001, bounds=(1.2, 6.0, 6.0),
-                                  W1=None, W2=None) -> tuple[AffineParameterDependentSystem, int, int]:
-    """Descriptor generalized plant of the manipulator gain-scheduled design, section 5.4.3.
-
-    Quasi-LPV model (5.4.17) ``E(p) x_dot = A(p) x + B u`` with
-    ``p = [m1(x2), m2(x2) x3, m2(x2) x4]``, control pre-filter ``1/(1 + sT)``
-    (5.4.18)-(5.4.20), ``T = 0.001``, and the mixed-sensitivity interconnection
-    (Figures 5.22-5.23, assumed to be that of section 5.4.1 without ``W3``):
-    ``w = r``, ``e = r - q``, ``z = [W1 e; W2 u]``, ``y = e``, with
-    ``W1^-1 = 1.25 (s + 0.007)^2 / (s + 0.7826)^2`` and
-    ``W2^-1 = 1e-4 (s + 1e7)/(s + 10)`` on both channels, box of Table 5.2
-    (``|p1| <= 1.2``, ``|p2| <= 6``, ``|p3| <= 6``, 8 vertices).
-
-    The weights act on ``[x_G, u]`` only, and the mixed-sensitivity plant is
-    affine in the plant matrices, so the generalized plant is affine in ``p``
-    in descriptor form with ``E_gen(p) = diag(E(p), I)``.
-
-    Returns
-    -------
-    (AffineParameterDependentSystem, nmeas, ncon)
-    """
-    from ..models.manipulator import TwoLinkManipulator
-    from ..weights import Weight
-    from ..interconnect import mixed_sensitivity_plant
-    manip = manipulator or TwoLinkManipulator()
-    W1 = W1 or Weight(tuple(np.polymul([1, 0.7826], [1, 0.7826])),
-                      tuple(1.25 * np.polymul([1, 0.007], [1, 0.007])), "W1")
-    W2 = W2 or Weight((1.0, 10.0), (1e-4, 1e-4 * 1e7), "W2")
-    pf = TwoLinkManipulator.prefiltered_quasi_lpv(manip.quasi_lpv_matrices(), time_constant)   # (5.4.20)
-    ng = pf["A0"].shape[0]
-    Cg = pf["C"]
-
-    def gen(Ag):
-        P, sizes = mixed_sensitivity_plant(control.ss(Ag, pf["B"], Cg, np.zeros((Cg.shape[0], 2))), W1, W2)
-        A, B, C, D = control.ssdata(P)
-        return np.block([[A, B], [C, D]]), sizes
-
-    S0, sizes = gen(pf["A0"])
-    n = S0.shape[0] - sizes["n_z"] - sizes["n_y"]
-    # the generalized plant is affine in A_G: S_j = S(A0 + A_j) - S(A0) exactly
-    terms = [np.zeros_like(S0), gen(pf["A0"] + pf["Ap2"])[0] - S0, gen(pf["A0"] + pf["Ap3"])[0] - S0]
-    E0 = np.eye(n)
-    E0[:ng, :ng] = pf["E0"]
-    E1 = np.zeros((n, n))
-    E1[:ng, :ng] = pf["Ep1"]
-    box = parameter_box(bounds)
-    system = AffineParameterDependentSystem(system_matrix=S0, system_terms=terms, n_states=n, box=box,
-                                            descriptor=E0, descriptor_terms=[E1, np.zeros((n, n)),
-                                                                             np.zeros((n, n))])
-    return system, sizes["n_y"], sizes["n_u"]
