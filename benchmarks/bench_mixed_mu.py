@@ -26,7 +26,7 @@ import numpy as np
 import control
 import cvxpy as cp
 
-from lmicontrol.analysis.mu import BlockStructure, mu_frequency_response
+from lmicontrol.analysis.mu import BlockStructure, hermitian_basis, mu_frequency_response
 from lmicontrol.analysis.mixed_mu import (
     MixedMuOptions, mixed_mu_frequency_response, check_dg_certificate, check_perturbation)
 
@@ -89,7 +89,7 @@ def _lmi_problems():
         if b.kind == "full":
             cons.append(y[k] >= 1e-6); trace += b.n_w * y[k]; k += 1
         else:
-            basis = mm._hermitian_basis(b.n_w)
+            basis = hermitian_basis(b.n_w)
             Di = cp.reshape(y[k:k + len(basis)] @ np.array([H.ravel() for H in basis]), (b.n_w, b.n_w), order="C")
             cons.append(0.5 * (Di + Di.H) >> 1e-6 * np.eye(b.n_w)); trace += cp.sum(y[k:k + b.n_w]); k += len(basis)
     cons += [trace == n, cp.abs(g) <= 1e6]

@@ -90,7 +90,8 @@ import cvxpy as cp
 
 from ..errors import ConfigError, SolverError, VerificationError
 from ..lmi import SolverPolicy, solve_sdp
-from .mu import BlockStructure, frequency_response_matrices, mu_lower_bound, mu_upper_bound
+from .mu import (BlockStructure, check_system, frequency_response_matrices, hermitian_basis, mu_lower_bound,
+                 mu_upper_bound, realify)
 
 __all__ = [
     "MixedMuOptions", "MixedMuBounds", "mixed_mu_bounds", "mixed_mu_upper_bound", "mixed_mu_lower_bound",
@@ -204,23 +205,6 @@ def structure_from_array(blk) -> BlockStructure:
     return BlockStructure.from_mussv(np.asarray(blk))
 
 
-def _hermitian_basis(r):
-    """Real basis of the ``r x r`` Hermitian matrices (``r^2`` elements)."""
-    out = []
-    for i in range(r):
-        E = np.zeros((r, r), complex); E[i, i] = 1.0; out.append(E)
-    for i in range(r):
-        for j in range(i + 1, r):
-            E = np.zeros((r, r), complex); E[i, j] = E[j, i] = 1.0; out.append(E)
-            F = np.zeros((r, r), complex); F[i, j] = 1j; F[j, i] = -1j; out.append(F)
-    return out
-
-
-def _realify(H):
-    """Real symmetric form ``[[Re, -Im], [Im, Re]]`` of a Hermitian matrix (same eigenvalues, doubled)."""
-    return np.block([[H.real, -H.imag], [H.imag, H.real]])
-
-
 def _herm(A):
     return 0.5 * (A + A.conj().T)
 
@@ -250,7 +234,7 @@ class _Scalings:
 
     def block_basis(self, r):
         """Basis of one repeated block's ``D_i`` (or ``G_i``): Hermitian, or diagonal (first ``r`` elements)."""
-        basis = _hermitian_basis(r)
+        basis = hermitian_basis(r)
         return basis[:r] if self.diagonal else basis
 
     def matrices(self, y, g):
@@ -569,7 +553,7 @@ class _DGLmi:
             else:
                 r = b.n_w
                 basis = self.sc.block_basis(r)
-                Bm = np.array([_realify(H) for H in basis]).reshape(len(basis), -1)
+                Bm = np.array([realify(H) for H in basis]).reshape(len(basis), -1)
                 Di = cp.reshape(self.y[k:k + len(basis)] @ Bm, (2 * r, 2 * r), order="C")
                 Di = 0.5 * (Di + Di.T)
                 cons += [Di >> np.eye(2 * r) / cap]
@@ -582,10 +566,10 @@ class _DGLmi:
 
     def set_matrix(self, M):
         FL, FR, FG = self.sc.lmi_terms(M)
-        self._FL = np.array([_realify(F).ravel() for F in FL])
-        self._FR = np.array([_realify(F).ravel() for F in FR])
+        self._FL = np.array([realify(F).ravel() for F in FL])
+        self._FR = np.array([realify(F).ravel() for F in FR])
         if FG:
-            self.PG.value = np.array([_realify(F).ravel() for F in FG])
+            self.PG.value = np.array([realify(F).ravel() for F in FG])
 
     def solve(self, beta, solver, rhs=None):
         """Candidate scalings ``(D_L, D_R, G)`` at ``beta`` and the optimal ``t`` (None on failure).
@@ -594,7 +578,7 @@ class _DGLmi:
         ``I`` in ``... <= t rhs`` (the normalized Dinkelbach step uses the previous ``D_R``).
         """
         self.PD.value = self._FL - beta ** 2 * self._FR
-        self.PB.value = np.eye(self.n2) if rhs is None else _realify(_herm(rhs))
+        self.PB.value = np.eye(self.n2) if rhs is None else realify(_herm(rhs))
         ok = _solve_sdp(self.prob, solver)
         if not ok or self.y.value is None or self.t.value is None:
             return None, None
@@ -1239,16 +1223,6 @@ class MixedMuFrequencyResponse:
     info: dict = field(default_factory=dict)
 
 
-def _check_system(sys, blocks, what="sys"):
-    if not isinstance(sys, (control.StateSpace, control.TransferFunction)):
-        raise ConfigError(f"{what} must be a control.StateSpace (got {type(sys).__name__})")
-    sys = control.ss(sys)
-    if sys.noutputs != blocks.n_z or sys.ninputs != blocks.n_w:
-        raise ConfigError(f"{what} has {sys.noutputs} outputs and {sys.ninputs} inputs, but {blocks!r} "
-                          f"needs {blocks.n_z} outputs (z) and {blocks.n_w} inputs (w)")
-    return sys
-
-
 def mixed_mu_frequency_response(sys, omega, blocks: BlockStructure, *, options: MixedMuOptions | None = None,
                                 warm_start: bool = True) -> MixedMuFrequencyResponse:
     """Mixed-mu bounds of a system over a frequency grid.
@@ -1274,7 +1248,7 @@ def mixed_mu_frequency_response(sys, omega, blocks: BlockStructure, *, options: 
     MixedMuFrequencyResponse
     """
     bs = _check_structure(blocks)
-    sys = _check_system(sys, bs)
+    sys = check_system(sys, bs)
     omega = np.atleast_1d(np.asarray(omega, float))
     if omega.size == 0 or np.any(omega < 0) or not np.all(np.isfinite(omega)):
         raise ConfigError("mixed_mu_frequency_response: omega must be a non-empty array of finite "
@@ -1325,7 +1299,7 @@ def write_certificate(path, response: MixedMuFrequencyResponse, sys=None) -> Pat
     data["Delta_lower"] = (r.Delta_lower if r.Delta_lower is not None
                            else np.zeros((bs.n_w, bs.n_z), complex))
     if sys is not None:
-        A, B, C, D = control.ssdata(_check_system(sys, bs))
+        A, B, C, D = control.ssdata(check_system(sys, bs))
         data.update(A=A, B=B, C=C, Dss=D)
     from ..files import write_npz
     path = Path(path)
@@ -1526,7 +1500,7 @@ def mixed_robust_stability_performance(N, omega, uncertainty: BlockStructure, n_
     """
     N = control.ss(N)
     rp_blocks = uncertainty.with_performance_block(n_perf_w, n_perf_z)
-    _check_system(N, rp_blocks, "N")
+    check_system(N, rp_blocks, "N")
     N11 = control.ss(N.A, N.B[:, :uncertainty.n_w], N.C[:uncertainty.n_z], N.D[:uncertainty.n_z, :uncertainty.n_w])
     rs = mixed_mu_frequency_response(N11, omega, uncertainty, options=options)
     rp = mixed_mu_frequency_response(N, omega, rp_blocks, options=options)

@@ -93,6 +93,7 @@ __all__ = [
     "MuFrequencyResponse", "mu_frequency_response", "robust_stability_performance",
     "frequency_response_matrices", "scaled_matrix", "upper_lft_frequency", "upper_lft_system",
     "WorstCaseGain", "worst_case_gain", "destabilizing_perturbation", "rational_perturbation",
+    "hermitian_basis", "realify", "check_system",
 ]
 
 
@@ -501,7 +502,7 @@ def _refine_general(M, bs, dscales, maxiter=300):
     return best[0], best[1]
 
 
-def _hermitian_basis(r):
+def hermitian_basis(r):
     """Real basis of the r x r Hermitian matrices (r^2 elements)."""
     out = []
     for i in range(r):
@@ -513,7 +514,7 @@ def _hermitian_basis(r):
     return out
 
 
-def _realify(H):
+def realify(H):
     """Real symmetric representation [[Re, -Im], [Im, Re]] of a complex matrix."""
     return np.block([[H.real, -H.imag], [H.imag, H.real]])
 
@@ -532,7 +533,7 @@ class _UpperLmi:
         basis_L, basis_R, self.owner = [], [], []
         for i, b in enumerate(bs.blocks):
             zs, ws = bs.z_slice(i), bs.w_slice(i)
-            hs = [np.eye(1, dtype=complex)] if b.kind == "full" else _hermitian_basis(b.n_w)
+            hs = [np.eye(1, dtype=complex)] if b.kind == "full" else hermitian_basis(b.n_w)
             for H in hs:
                 BL = np.zeros((bs.n_z, bs.n_z), complex)
                 BR = np.zeros((bs.n_w, bs.n_w), complex)
@@ -543,8 +544,8 @@ class _UpperLmi:
                 basis_L.append(BL); basis_R.append(BR); self.owner.append((i, H))
         self.basis_R = basis_R
         nv = len(basis_L)
-        Fm = np.array([_realify(M.conj().T @ BL @ M) for BL in basis_L])   # (nv, 2m, 2m)
-        Fr = np.array([_realify(BR) for BR in basis_R])
+        Fm = np.array([realify(M.conj().T @ BL @ M) for BL in basis_L])   # (nv, 2m, 2m)
+        Fr = np.array([realify(BR) for BR in basis_R])
         self.y = cp.Variable(nv)
         self.t = cp.Variable()
         self.beta2 = cp.Parameter(nonneg=True, value=1.0)
@@ -911,7 +912,8 @@ class MuFrequencyResponse:
         return out
 
 
-def _check_system(sys, blocks, what="N"):
+def check_system(sys, blocks, what="N"):
+    """``control.ss(sys)`` after checking that its size fits ``blocks`` (ConfigError otherwise)."""
     if not isinstance(sys, (control.StateSpace, control.TransferFunction)):
         raise ConfigError(f"{what} must be a control.StateSpace (got {type(sys).__name__})")
     sys = control.ss(sys)
@@ -954,7 +956,7 @@ def mu_frequency_response(sys, omega, blocks: BlockStructure, *, warm_start: boo
     -------
     MuFrequencyResponse
     """
-    sys = _check_system(sys, blocks)
+    sys = check_system(sys, blocks)
     omega = np.atleast_1d(np.asarray(omega, float))
     if omega.size == 0 or np.any(omega < 0) or not np.all(np.isfinite(omega)):
         raise ConfigError("mu_frequency_response: omega must be a non-empty array of finite "
@@ -994,7 +996,7 @@ def robust_stability_performance(N, omega, uncertainty: BlockStructure, n_perf_w
     """
     N = control.ss(N)
     rp_blocks = uncertainty.with_performance_block(n_perf_w, n_perf_z)
-    _check_system(N, rp_blocks)
+    check_system(N, rp_blocks)
     N11 = control.ss(N.A, N.B[:, :uncertainty.n_w], N.C[:uncertainty.n_z], N.D[:uncertainty.n_z, :uncertainty.n_w])
     rs = mu_frequency_response(N11, omega, uncertainty, **mu_options)
     rp = mu_frequency_response(N, omega, rp_blocks, **mu_options)
