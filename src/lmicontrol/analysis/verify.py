@@ -24,6 +24,16 @@ kernels)::
 
     closed_loop(P, K, nmeas, ncon) -> control.StateSpace
     verify_controller(P, K, nmeas, ncon, gamma, rtol=1e-6, ...) -> dict
+    balance_realization(sys) -> control.StateSpace
+    closed_loop_stability(P, K, nmeas, ncon) -> (bool, float)
+
+Badly scaled controllers.  Riccati controllers of D-scaled plants can have
+entries of order 1e9; the eigenvalues of a closed loop formed from such a
+realization in double precision can be wrong by far more than the stability
+margin.  :func:`balance_realization` (SLICOT TB01ID, a diagonal similarity that
+does not change the transfer function) is applied to the controller before any
+closed loop is formed by :func:`closed_loop_stability`; callers that verify
+such controllers pass the balanced controller to :func:`verify_controller`.
 """
 from __future__ import annotations
 
@@ -33,7 +43,8 @@ import control
 from ..errors import VerificationError
 from .norms import hamiltonian_matrix, hinf_norm, hinf_norm_hamiltonian, spectral_abscissa
 
-__all__ = ["closed_loop", "verify_controller", "partition_plant", "frequency_sweep_norm"]
+__all__ = ["closed_loop", "verify_controller", "partition_plant", "frequency_sweep_norm",
+           "balance_realization", "closed_loop_stability"]
 
 
 def partition_plant(P, nmeas: int, ncon: int):
@@ -115,6 +126,68 @@ def closed_loop(P, K, nmeas: int, ncon: int) -> control.StateSpace:
     return control.ss(Acl, Bcl, Ccl, Dcl)
 
 
+def balance_realization(sys, maxred: float = 0.0) -> control.StateSpace:
+    """Diagonally balanced realization of ``sys`` (SLICOT TB01ID, ``job = 'A'``).
+
+    ``A~ = T^-1 A T``, ``B~ = T^-1 B``, ``C~ = C T``, ``D~ = D`` with the diagonal
+    ``T`` that makes the rows and columns of ``[[A, B], [C, 0]]`` close in 1-norm.
+    The transfer function is unchanged (exactly, up to the rounding of the
+    power-of-two scaling factors, i.e. not at all).  Systems without states, inputs or
+    outputs are returned unchanged.
+
+    Parameters
+    ----------
+    sys : control.StateSpace
+    maxred : float
+        TB01ID's ``MAXRED`` (``<= 0``: its default 10).
+
+    Returns
+    -------
+    control.StateSpace
+    """
+    import slycot
+    A, B, C, D = control.ssdata(sys)
+    n, m, p = A.shape[0], B.shape[1], C.shape[0]
+    if n == 0 or m == 0 or p == 0:
+        return control.ss(A, B, C, D)
+    if not all(np.all(np.isfinite(M)) for M in (A, B, C, D)):
+        raise VerificationError("balance_realization: the realization has non-finite (inf/NaN) entries")
+    _, Ab, Bb, Cb, _ = slycot.tb01id(n, m, p, maxred, A.copy(), B.copy(), C.copy(), job="A")
+    return control.ss(Ab, Bb, Cb, D)
+
+
+def closed_loop_stability(P, K, nmeas: int, ncon: int, *, balance: bool = True,
+                          stability_tol: float = 1e-9) -> tuple[bool, float]:
+    """Internal stability of ``F_l(P, K)`` from the eigenvalues of its full state matrix.
+
+    With ``balance`` the controller realization is first balanced
+    (:func:`balance_realization`), and the closed-loop state matrix again
+    (TB01ID on ``A`` alone) before its eigenvalues are computed, so the verdict
+    does not depend on the state coordinates of ``K`` (a diagonal similarity of
+    ``K`` gives the same answer).
+
+    Returns
+    -------
+    (bool, float)
+        ``stable`` (spectral abscissa below ``-stability_tol``) and the spectral
+        abscissa of the closed loop (``inf`` if it has non-finite entries).
+    """
+    import slycot
+    if balance and isinstance(K, (control.StateSpace, control.TransferFunction)):
+        K = balance_realization(control.ss(K))
+    cl = closed_loop(P, K, nmeas, ncon)
+    A = np.asarray(cl.A, float)
+    if A.size == 0:
+        return True, -np.inf
+    if not np.all(np.isfinite(A)):
+        return False, float("inf")
+    if balance:
+        n = A.shape[0]
+        _, A, _, _, _ = slycot.tb01id(n, 1, 1, 0.0, A.copy(), np.zeros((n, 1)), np.zeros((1, n)), job="N")
+    alpha = float(np.max(np.linalg.eigvals(A).real))
+    return bool(alpha < -stability_tol), alpha
+
+
 def frequency_sweep_norm(sys, n_grid: int = 600, refine: int = 60, extra_frequencies=()) -> float:
     """Lower bound of the H-infinity norm of a stable system by a refined frequency sweep.
 
@@ -122,8 +195,10 @@ def frequency_sweep_norm(sys, n_grid: int = 600, refine: int = 60, extra_frequen
     magnitudes (plus ``w = 0`` and the feedthrough), then a golden-section
     refinement around the largest grid values; the resonance frequencies
     ``|Im lambda|`` of ``A`` and ``extra_frequencies`` (e.g. the peak reported by
-    ``linfnorm``) are added to the grid.  Uses a Schur form of ``A`` so
-    each evaluation is a triangular solve (robust for stiff systems).
+    ``linfnorm``) are added to the grid; ``w = 0`` and ``w = inf`` in
+    ``extra_frequencies`` are evaluated directly (``G(0)``, ``D``), not refined on
+    the log scale.  Uses a Schur form of ``A`` so each evaluation is a
+    triangular solve (robust for stiff systems).
     """
     import scipy.linalg as sla
     A, B, C, D = control.ssdata(sys)
@@ -146,7 +221,10 @@ def frequency_sweep_norm(sys, n_grid: int = 600, refine: int = 60, extra_frequen
     grid = np.unique(np.concatenate([np.logspace(np.log10(lo), np.log10(hi), n_grid),
                                      np.abs(poles.imag[np.abs(poles.imag) > 0]),
                                      np.abs(np.asarray(extra_frequencies, float))]))
-    grid = grid[np.isfinite(grid)]      # linfnorm reports an infinite peak frequency for D-dominated norms
+    # linfnorm reports an infinite peak frequency for D-dominated norms and w = 0 for DC peaks;
+    # the refinement works on log10(w), so only finite positive frequencies enter the grid
+    # (w = 0 and w = inf are covered by sv(0) and ||D|| below)
+    grid = grid[np.isfinite(grid) & (grid > 0)]
     n_grid = grid.size
     vals = np.array([sv(w) for w in grid])
     best = max(float(vals.max()), sv(0.0), float(np.linalg.norm(D, 2)))
