@@ -118,6 +118,45 @@ properties:
   designs:
     type: object
     properties:
+      manip_mu:
+        type: object
+        required: [weights]
+        properties:
+          weights: {$ref: "#/$defs/weights"}
+          dk:
+            type: object
+            properties:
+              d_order:
+                oneOf:
+                  - {type: integer, minimum: 0}
+                  - {type: array, items: {type: integer, minimum: 0}}
+              iterations: {type: integer, minimum: 1}
+              max_iter: {type: integer, minimum: 1}
+              rtol: {type: [number, "null"], minimum: 0}
+              dscale_range:
+                oneOf:
+                  - {type: "null"}
+                  - {type: array, items: {$ref: "#/$defs/positive"}, minItems: 2, maxItems: 2}
+              kstep: {enum: [auto, riccati, lmi]}
+              kstep_time_limit: {$ref: "#/$defs/positive"}
+              gamma_rtol: {$ref: "#/$defs/positive"}
+              fit:
+                type: object
+                properties:
+                  sections: {enum: [auto, real, quadratic]}
+                  zeta_min: {$ref: "#/$defs/positive"}
+                  root_decades: {type: number, minimum: 0}
+                  n_starts: {type: integer, minimum: 0}
+                  seed: {type: integer, minimum: 0}
+                additionalProperties: false
+              omega:
+                type: object
+                required: [decades, points]
+                properties:
+                  decades: {$ref: "#/$defs/interval"}
+                  points: {type: integer, minimum: 2}
+                additionalProperties: false
+            additionalProperties: false
       manip_lpv:
         type: object
         required: [weights, synthesis, lpv_step, nonlinear]

@@ -135,85 +135,18 @@ def manip_mu_fixed_q2_analysis(closed_loop_sys, q2_values, omega, *, worst_case:
     return out
 
 
-def _manip_dk_iteration(P, blocks, nmeas, ncon, omega, d_order, max_iter, rtol, dscale_range, hinf_options):
-    """D-K iteration (thesis 3.6.1) with the D-scale data clipped to ``dscale_range`` before the fit.
-
-    The same steps as :func:`lmicontrol.synthesis.dk_iteration.dk_iteration` (K-step
-    ``hinfsyn_lmi``, mu analysis of ``F_l(P, K)``, mu-weighted log-magnitude fit of every
-    ``|d_i(j w)|``, ``scale_plant``), written out here only because that function has no
-    option to bound the data: on this plant the optimal ``|d_i|`` of the delta blocks span
-    eight decades (``1e-4`` ... ``1e4``: the delta channels carry the acceleration, which
-    vanishes at low frequency), and scaled plants built from such fits made every K-step of
-    ``hinfsyn_lmi`` fail numerically (benchmarks/mu_design_results.md).  Any positive
-    ``D`` is admissible, so clipping never invalidates a mu bound -- it only makes the
-    next K-step more conservative where the clip is active.  A K-step failure or a
-    controller that does not stabilize the unscaled plant stops the iteration; the best
-    iterate (smallest peak mu upper bound) is returned.
-    """
-    import time
-    from .analysis.mu import mu_frequency_response
-    from .analysis.verify import closed_loop, verify_controller
-    from .errors import SynthesisError
-    from .synthesis.dk_iteration import DKIterationRecord, DKIterationResult, fit_dscale, scale_plant
-    from .synthesis.hinf_lmi import hinfsyn_lmi
-    lo, hi = (None, None) if dscale_range is None else (float(dscale_range[0]), float(dscale_range[1]))
-    history, dfits, Pk, best = [], [None] * len(blocks), P, None
-    termination = f"max_iter = {max_iter} reached"
-    for it in range(1, int(max_iter) + 1):
-        t0 = time.perf_counter()
-        try:
-            res = hinfsyn_lmi(Pk, nmeas, ncon, **(hinf_options or {}))
-        except SynthesisError as exc:
-            if it == 1:
-                raise
-            termination = f"K-step of iteration {it} failed after {time.perf_counter() - t0:.0f} s: " \
-                          f"{type(exc).__name__}: {exc}"
-            break
-        K = res.controller
-        ver = verify_controller(P, K, nmeas, ncon, None, raise_on_failure=False)
-        if not ver["stable"]:
-            termination = (f"controller of iteration {it} does not stabilize the unscaled plant "
-                           f"(spectral abscissa {ver['spectral_abscissa']:.3g})")
-            break
-        N = closed_loop(P, K, nmeas, ncon)
-        mu = mu_frequency_response(N, omega, blocks)                          # step 3
-        steps = res.info.get("solver_steps", [])
-        rec = DKIterationRecord(
-            iteration=it, gamma=float(res.gamma), mu_peak_upper=mu.peak_upper, mu_peak_lower=mu.peak_lower,
-            mu_peak_frequency=mu.peak_frequency, controller=K, controller_order=int(res.order),
-            plant_order=int(Pk.nstates), d_orders=[0 if f is None else f.order for f in dfits],
-            d_fits=list(dfits), mu=mu, time=0.0,
-            hinf_info=dict(gamma_lmi=float(res.gamma_lmi), verified_norm=float(res.verified_norm),
-                           time_total=res.info.get("time_total"), n_solver_steps=len(steps),
-                           n_solver_failed=sum(1 for st in steps if st.get("status") == "solver failed")))
-        history.append(rec)
-        improved = best is None or rec.mu_peak_upper < best[0].mu_peak_upper * (1 - rtol)
-        if best is None or rec.mu_peak_upper < best[0].mu_peak_upper:
-            best = (rec, Pk)
-        if not improved or it == max_iter:
-            if not improved:
-                termination = (f"peak mu upper bound did not improve by rtol = {rtol:g} at iteration {it} "
-                               f"({rec.mu_peak_upper:.4g} vs best {best[0].mu_peak_upper:.4g})")
-            rec.time = time.perf_counter() - t0
-            break
-        dmag = mu.dscale_magnitudes()                                        # steps 4-5
-        if lo is not None:
-            dmag = np.clip(dmag, lo, hi)
-        weight = np.where(mu.upper > 0, mu.upper, 0.0)
-        dfits = [fit_dscale(omega, dmag[:, i], d_order, weight=weight) for i in range(len(blocks) - 1)] + [None]
-        Pk = scale_plant(P, blocks, dfits, nmeas, ncon)
-        rec.time = time.perf_counter() - t0
-    brec, bplant = best
-    return DKIterationResult(controller=brec.controller, best_iteration=brec.iteration, mu_peak=brec.mu_peak_upper,
-                             history=history, mu=brec.mu, closed_loop=closed_loop(P, brec.controller, nmeas, ncon),
-                             scaled_plant=bplant, omega=omega, termination=termination,
-                             info=dict(dk_blocks=blocks, d_orders=[d_order] * (len(blocks) - 1),
-                                       dscale_range=dscale_range))
+def manip_mu_omega(config: dict) -> np.ndarray:
+    """Frequency grid of the manipulator D-K iteration: ``designs/manip_mu/dk/omega`` (log-spaced,
+    ``decades`` = exponents of the ends), else :data:`MANIP_MU_OMEGA`."""
+    spec = config["designs"]["manip_mu"].get("dk", {}).get("omega")
+    if spec is None:
+        return MANIP_MU_OMEGA
+    lo, hi = spec["decades"]
+    return np.logspace(float(lo), float(hi), int(spec["points"]))
 
 
-def manip_mu_design(config: dict, *, omega=None, d_order: int = 2, max_iter: int = 4, rtol: float = 0.01,
-                    hinf_options: dict | None = None, true_structure: bool = True,
-                    uncertainty_weight: str = "before_delta", dscale_range=(1e-2, 1e2)):
+def manip_mu_design(config: dict, *, options=None, omega=None, true_structure: bool = True,
+                    uncertainty_weight: str = "before_delta"):
     """mu-synthesis of section 5.4.2 by D-K iteration (thesis 3.6.1) on the plant of Figure 5.12.
 
     Uncertainty treatment for the synthesis as in the thesis (mu-Toolbox
@@ -226,20 +159,12 @@ def manip_mu_design(config: dict, *, omega=None, d_order: int = 2, max_iter: int
     Parameters
     ----------
     config : dict
-        Project configuration (``manipulator.parameters``, ``designs.manip_mu.weights``).
+        Project configuration (``manipulator.parameters``, ``designs.manip_mu.weights``,
+        ``designs.manip_mu.dk``).
+    options : DKOptions, optional
+        D-K options (default ``DKOptions.from_config(designs/manip_mu/dk)``).
     omega : array_like, optional
-        Frequency grid of the mu analysis and of the D fit (default
-        :data:`MANIP_MU_OMEGA`).
-    d_order : int
-        Order of every fitted D-scale (default 2: the thesis's 36-state controller).
-        Cost of one K-step of ``hinfsyn_lmi`` on this plant (2-core machine): about
-        10 s on the 12-state unscaled plant, 100-180 s on the 24-state plant of
-        ``d_order = 1``, and about 30 s *per Clarabel solve* (20-40 solves per
-        K-step) on the 36-state plant of ``d_order = 2`` (benchmarks/mu_design_results.md).
-    max_iter, rtol : int, float
-        Passed to :func:`~lmicontrol.synthesis.dk_iteration.dk_iteration`.
-    hinf_options : dict, optional
-        Keyword arguments of ``hinfsyn_lmi`` for every K-step.
+        Frequency grid of the mu analysis and of the D fit (default :func:`manip_mu_omega`).
     true_structure : bool
         Also compute the mu curves of the final controller for the *true*
         structure (``delta1 I2``, ``delta2 I2`` repeated scalars -- real, treated
@@ -247,19 +172,13 @@ def manip_mu_design(config: dict, *, omega=None, d_order: int = 2, max_iter: int
     uncertainty_weight : {"after_delta", "before_delta"}
         Position of ``Wu`` relative to ``Delta`` in the plant (same mu, different
         unscaled first K-step; see :func:`~lmicontrol.interconnect.manipulator_mu_plant`).
-        Default "before_delta": with ``Wu`` after ``Delta`` the unscaled plant has a
-        feedthrough of norm 227 that no controller changes, and the first (D = I) K-step
-        is designed against it (mu_RP 8.5 instead of 3.4).
-    dscale_range : (float, float) or None
-        The mu D-scale data are clipped to this range (relative to the performance
-        block, d = 1) before the fit (see :func:`_manip_dk_iteration`); None: no clip,
-        i.e. exactly :func:`~lmicontrol.synthesis.dk_iteration.dk_iteration`.
+        Default "before_delta" (docs/assumptions.md 39).
 
     Returns
     -------
     dict
-        ``controller`` (``u = K e``), ``dk`` (:class:`DKIterationResult`, its
-        ``history`` is the D-K history), ``closed_loop``, ``plant``, ``info``
+        ``controller`` (``u = K e``), ``dk`` (:class:`DKIterationResult`, ``dk.log()``
+        is the per-iteration history), ``closed_loop``, ``plant``, ``info``
         (plant channel sizes and structures), ``omega``, ``rs_thesis``,
         ``rp_thesis`` (mu bounds for the thesis structure), ``rs_true``,
         ``rp_true`` (true repeated structure; None unless ``true_structure``),
@@ -267,16 +186,13 @@ def manip_mu_design(config: dict, *, omega=None, d_order: int = 2, max_iter: int
     """
     import time
     from .analysis.mu import robust_stability_performance
-    from .synthesis.dk_iteration import dk_iteration
+    from .synthesis.dk_iteration import DKOptions, dk_iteration
     t0 = time.perf_counter()
     _, _, plant, info = manip_mu_problem(config, uncertainty_weight)
-    omega = MANIP_MU_OMEGA if omega is None else np.asarray(omega, float)
-    if dscale_range is None:
-        dk = dk_iteration(plant, info["rp_thesis"], info["nmeas"], info["ncon"], omega=omega, d_order=d_order,
-                          max_iter=max_iter, rtol=rtol, hinf_options=hinf_options, final_analysis=False)
-    else:
-        dk = _manip_dk_iteration(plant, info["rp_thesis"], info["nmeas"], info["ncon"], omega, d_order, max_iter,
-                                 rtol, dscale_range, hinf_options)
+    omega = manip_mu_omega(config) if omega is None else np.asarray(omega, float)
+    if options is None:
+        options = DKOptions.from_config(config["designs"]["manip_mu"].get("dk", {}))
+    dk = dk_iteration(plant, info["rp_thesis"], info["nmeas"], info["ncon"], options, omega=omega)
     t_dk = time.perf_counter() - t0
     N = dk.closed_loop
     t1 = time.perf_counter()
