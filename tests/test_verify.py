@@ -72,3 +72,57 @@ def test_verify_rejects_norm_above_gamma():
     assert res["verified_norm"] == pytest.approx(3.0, rel=1e-4)
     with pytest.raises(VerificationError, match="exceeds gamma"):
         verify_controller(P, np.array([[-3.0]]), 1, 1, gamma=2.5)
+
+
+# ----------------------------------------------------------------------------- frequency sweep, balancing
+def test_frequency_sweep_norm_peak_at_zero_frequency():
+    """linfnorm reports the peak of a low-pass system at w = 0; the sweep must not take log10(0)."""
+    from lmicontrol.analysis.verify import frequency_sweep_norm
+    G = control.ss([[-1.0, 0.0], [0.0, -3.0]], [[1.0], [1.0]], [[2.0, 3.0]], [[0.0]])   # 2/(s+1) + 3/(s+3)
+    g_lin, w_peak = control.linfnorm(G)
+    assert w_peak == 0.0 and g_lin == pytest.approx(3.0, rel=1e-9)
+    g = frequency_sweep_norm(G, extra_frequencies=[w_peak])
+    assert np.isfinite(g) and g == pytest.approx(3.0, rel=1e-9)
+    # and an infinite peak frequency (feedthrough-dominated high-pass) is skipped the same way
+    H = control.ss([[-1.0]], [[1.0]], [[-1.0]], [[2.0]])                                # (2s + 1)/(s + 1)
+    assert frequency_sweep_norm(H, extra_frequencies=[0.0, np.inf]) == pytest.approx(2.0, rel=1e-6)
+
+
+def _badly_scaled(K, decades, seed=0):
+    rng = np.random.default_rng(seed)
+    t = 10.0 ** rng.uniform(-decades, decades, K.nstates)
+    A, B, C, D = control.ssdata(K)
+    return control.ss(A * t[None, :] / t[:, None], B / t[:, None], C * t[None, :], D)
+
+
+def test_balance_realization_keeps_transfer_function_and_shrinks_entries():
+    from lmicontrol.analysis.verify import balance_realization
+    rng = np.random.default_rng(3)
+    A = rng.standard_normal((5, 5)) - 3 * np.eye(5)
+    K = control.ss(A, rng.standard_normal((5, 2)), rng.standard_normal((2, 5)), rng.standard_normal((2, 2)))
+    Kbad = _badly_scaled(K, 4)
+    Kb = balance_realization(Kbad)
+    for w in (0.0, 0.1, 1.0, 30.0):
+        np.testing.assert_allclose(Kb(1j * w), K(1j * w), rtol=1e-9, atol=1e-12)
+    big = lambda S: max(np.abs(np.asarray(M)).max() for M in (S.A, S.B, S.C))
+    assert big(Kbad) > 1e5 and big(Kb) < 1e-3 * big(Kbad)
+
+
+def test_stability_verdict_invariant_under_diagonal_similarity():
+    """The same controller in coordinates spread over 8 decades gives the same verdict and abscissa."""
+    from lmicontrol.analysis.verify import closed_loop_stability
+    P = _plant()
+    K, _, _, _ = control.hinfsyn(P, 1, 1)
+    # a dynamic controller of higher order: the Riccati controller in series with a stable filter
+    F = control.ss(control.tf([1.0, 2.0], [1.0, 5.0])) * control.ss(control.tf([1.0, 0.5], [1.0, 40.0]))
+    for Kx, expect in ((K, True), (control.ss(K) * F * 8.0, None)):
+        ref_stable, ref_alpha = closed_loop_stability(P, Kx, 1, 1)
+        if expect is not None:
+            assert ref_stable is expect
+        for seed in range(3):
+            st, alpha = closed_loop_stability(P, _badly_scaled(control.ss(Kx), 4, seed), 1, 1)
+            assert st is ref_stable
+            assert alpha == pytest.approx(ref_alpha, rel=1e-6, abs=1e-9)
+    # an unstable loop stays unstable
+    st, alpha = closed_loop_stability(P, np.array([[-0.5]]), 1, 1)
+    assert not st and alpha == pytest.approx(0.5)

@@ -379,14 +379,14 @@ def hinfsyn_riccati_bisection(P, nmeas: int, ncon: int, options: RiccatiOptions 
         achieved.append((float(norm), float(g), K))
         return rec["status"]
 
-    def achieved_at(g):
-        """Try g, and its neighbours after a numerical failure; the achieved level or None."""
+    def achieved_at(g, cap=np.inf):
+        """Try g, and its neighbours below ``cap`` after a numerical failure; the achieved level or None."""
         st = attempt(g)
         if st == "achieved":
             return g
         if st == "numerical":
             for f in opt.retry:
-                if out_of_time():
+                if g * f >= cap or out_of_time():
                     return None
                 if attempt(g * f) == "achieved":
                     return g * f
@@ -412,7 +412,7 @@ def hinfsyn_riccati_bisection(P, nmeas: int, ncon: int, options: RiccatiOptions 
                           f"{sorted({t['status'] for t in trials})}. Use hinfsyn_lmi or check the plant.")
     while lo is None and not out_of_time():
         g = hi / 4.0
-        r = achieved_at(g)
+        r = achieved_at(g, cap=hi)
         if r is not None:
             hi = r
             if hi < 1e-12:
@@ -422,9 +422,9 @@ def hinfsyn_riccati_bisection(P, nmeas: int, ncon: int, options: RiccatiOptions 
     # --- bisection on log(gamma)
     while lo is not None and lo > 0 and hi / lo - 1 > opt.gamma_rtol and not out_of_time():
         g = np.sqrt(lo * hi)
-        r = achieved_at(g)
+        r = achieved_at(g, cap=hi)
         if r is not None:
-            hi = min(hi, r)
+            hi = r
         else:
             lo = g
     if opt.backoff > 0 and not out_of_time():
