@@ -399,7 +399,10 @@ class DKOptions:
         bounds stay valid; the clip only keeps the fitted scalings (and the
         scaled plant) well conditioned where the optimal ``D`` is not unique.
     fit_weight : {"mu", "uniform"}
-        Weights of the D fit: the mu upper bound at each frequency or uniform.
+        Weights of the D fit: the mu upper bound at each frequency (raised to
+        ``fit_weight_power``) or uniform.
+    fit_weight_power : float
+        Exponent of the mu weight (larger: the fit follows the data near the mu peak more closely).
     fit : DFitOptions
         Options of :func:`fit_dscale`.
     kstep : {"auto", "riccati", "lmi"} or callable
@@ -430,6 +433,7 @@ class DKOptions:
     stop_below: float | None = None
     dscale_range: tuple | None = None
     fit_weight: str = "mu"
+    fit_weight_power: float = 1.0
     fit: DFitOptions = field(default_factory=DFitOptions)
     kstep: object = "auto"
     kstep_time_limit: float | None = 60.0
@@ -818,7 +822,8 @@ def dk_iteration(P, blocks: BlockStructure, nmeas: int, ncon: int, options: DKOp
         dmag = mu.dscale_magnitudes()
         if opt.dscale_range is not None:
             dmag = np.clip(dmag, *opt.dscale_range)
-        weight = mu.upper if opt.fit_weight == "mu" else np.ones_like(omega)
+        weight = (mu.upper / mu.peak_upper) ** opt.fit_weight_power if opt.fit_weight == "mu" and mu.peak_upper > 0 \
+            else np.ones_like(omega)
         weight = np.where(weight > 0, weight, 0.0)
         if not np.any(weight > 0):
             weight = np.ones_like(omega)
