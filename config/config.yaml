@@ -96,7 +96,7 @@ designs:
       Wu: {given: inverse, gain: 0.01, zeros: [-200.0, -200.0], poles: [-2.0, -2.0]}
     dk:                    # D-K iteration (3.6.1); numerical choices, not in the thesis (assumption 40)
       d_order: 2           # 12 + 12 x 2 = 36 controller states (section 5.4.2)
-      iterations: 15       # fixed count, best iterate kept (the iteration is not monotone)
+      iterations: 20       # fixed count, best iterate kept (the iteration is not monotone)
       dscale_range: [1.0e-3, 1.0e+3]   # clip of |d_i(jw)| relative to the performance block
       kstep: riccati       # SB10FD in a verified gamma bisection
       kstep_time_limit: 20.0           # s per K-step

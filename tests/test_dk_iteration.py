@@ -11,11 +11,11 @@ import numpy as np
 import pytest
 import control
 
-from lmicontrol.errors import ConfigError
+from lmicontrol.errors import ConfigError, SynthesisError
 from lmicontrol.analysis.mu import BlockStructure, frequency_response_matrices
-from lmicontrol.analysis.verify import closed_loop
-from lmicontrol.synthesis.hinf_lmi import hinfsyn_lmi
-from lmicontrol.synthesis.dk_iteration import dk_iteration, fit_dscale, scale_plant
+from lmicontrol.analysis.verify import closed_loop, closed_loop_stability
+from lmicontrol.synthesis.dk_iteration import (DFitOptions, DKOptions, dk_iteration, fit_dscale, lmi_kstep,
+                                               scale_plant)
 
 s = control.tf("s")
 G = 3 / (s ** 2 + 0.4 * s + 1)
@@ -40,7 +40,7 @@ def plant():
 @pytest.fixture(scope="module")
 def dk():
     P = plant()
-    return P, dk_iteration(P, BLOCKS, 1, 1, omega=OMEGA, d_order=1, max_iter=3, rtol=0.01)
+    return P, dk_iteration(P, BLOCKS, 1, 1, DKOptions(d_order=1, max_iter=3, rtol=0.01), omega=OMEGA)
 
 
 def test_plant_has_four_states():
@@ -48,12 +48,18 @@ def test_plant_has_four_states():
 
 
 def test_first_iteration_is_plain_hinf_design(dk):
+    """Iteration 1 = the plain H-infinity design: Riccati (default K-step) level = SB10AD optimum."""
     P, res = dk
     h1 = res.history[0]
-    ref = hinfsyn_lmi(P, 1, 1)
-    assert h1.gamma == pytest.approx(ref.gamma, rel=1e-9)
-    assert h1.hinf_info["verified_norm"] == pytest.approx(ref.verified_norm, rel=1e-6)
+    _, _, gam_ref, _ = control.hinfsyn(P, 1, 1)
+    assert h1.gamma == pytest.approx(gam_ref, rel=2e-3) and h1.gamma >= gam_ref * (1 - 1e-6)
+    assert h1.hinf_info["verified_norm"] <= h1.gamma * (1 + 1e-6)
     assert h1.d_orders == [0, 0] and h1.plant_order == P.nstates
+    assert h1.kstep_method.startswith("riccati")
+    log = res.log()
+    assert [r["iteration"] for r in log] == [h.iteration for h in res.history]
+    assert log[0]["mu_peak"] == pytest.approx(h1.mu_peak_upper) and log[0]["kstep_method"] == h1.kstep_method
+    assert all(r["time"] >= r["kstep_time"] > 0 for r in log[:-1])
 
 
 def test_history_best_and_improvement(dk):
@@ -119,7 +125,8 @@ def test_fitted_dscales_stable_minimum_phase_and_scaled_plant_identity(dk):
     d = np.asarray(fit.tf(1j * w)).ravel()
     for k in range(w.size):
         D = np.diag([d[k], 1.0])
-        np.testing.assert_allclose(Ns[k], D @ N[k] @ np.linalg.inv(D), rtol=1e-8, atol=1e-12)
+        # exact identity; rtol 1e-6: two realizations of a Riccati controller evaluated in double precision
+        np.testing.assert_allclose(Ns[k], D @ N[k] @ np.linalg.inv(D), rtol=1e-6, atol=1e-12)
 
 
 @pytest.mark.parametrize("order, true_tf", [
@@ -147,6 +154,124 @@ def test_bad_inputs():
     with pytest.raises(ConfigError):
         dk_iteration(P, BlockStructure.from_mussv([[1, 1]]), 1, 1, omega=OMEGA)       # sizes
     with pytest.raises(ConfigError):
-        dk_iteration(P, BLOCKS, 1, 1, omega=OMEGA, d_order=-1)
+        dk_iteration(P, BLOCKS, 1, 1, DKOptions(d_order=-1), omega=OMEGA)
     with pytest.raises(ConfigError):
         fit_dscale([1.0, 2.0], [1.0, -1.0], 1)
+    with pytest.raises(ConfigError, match="kstep"):
+        DKOptions(kstep="newton")
+    with pytest.raises(ConfigError, match="dscale_range"):
+        DKOptions(dscale_range=(10.0, 1.0))
+    with pytest.raises(ConfigError, match="sections"):
+        DFitOptions(sections="complex")
+
+
+def test_fixed_iteration_count_keeps_best():
+    P = plant()
+    res = dk_iteration(P, BLOCKS, 1, 1, DKOptions(d_order=1, max_iter=4, rtol=None), omega=OMEGA)
+    assert len(res.history) == 4 and res.termination.startswith("max_iter")
+    peaks = [h.mu_peak_upper for h in res.history]
+    assert res.mu_peak == min(peaks) and res.best_iteration == int(np.argmin(peaks)) + 1
+
+
+def test_dscale_clip_bounds_the_fitted_scalings():
+    P = plant()
+    res = dk_iteration(P, BLOCKS, 1, 1, DKOptions(d_order=1, max_iter=2, rtol=None, dscale_range=(0.5, 2.0)),
+                       omega=OMEGA)
+    raw = res.history[0].mu.dscale_magnitudes()[:, 0]
+    assert raw.max() / raw.min() > 4.0                   # the clip is active on this problem
+    fit = res.history[1].d_fits[0]
+    mag, e = fit.magnitude(OMEGA), fit.max_log10_error        # fit of the clipped data, up to its own error
+    assert mag.min() >= 0.5 * 10 ** -e * (1 - 1e-9) and mag.max() <= 2.0 * 10 ** e * (1 + 1e-9)
+    free = dk_iteration(P, BLOCKS, 1, 1, DKOptions(d_order=1, max_iter=2, rtol=None), omega=OMEGA)
+    mag_free = free.history[1].d_fits[0].magnitude(OMEGA)
+    assert mag_free.max() / mag_free.min() > 2 * mag.max() / mag.min()
+
+
+def test_lmi_kstep_time_limit_and_custom_kstep():
+    P = plant()
+    with pytest.raises(SynthesisError, match="time limit"):
+        dk_iteration(P, BLOCKS, 1, 1, DKOptions(max_iter=1, kstep="lmi", kstep_time_limit=1e-3), omega=OMEGA)
+    calls = []
+
+    def my_kstep(Pk, nmeas, ncon, *, gamma_hint=None, time_limit=None):
+        calls.append((Pk.nstates, gamma_hint, time_limit))
+        res = lmi_kstep(Pk, nmeas, ncon, time_limit=time_limit)
+        res.info["method"] = "my LMI K-step"
+        return res
+
+    res = dk_iteration(P, BLOCKS, 1, 1, DKOptions(d_order=1, max_iter=2, rtol=None, kstep=my_kstep,
+                                                  kstep_time_limit=120.0), omega=OMEGA)
+    assert [h.kstep_method for h in res.history] == ["my LMI K-step"] * 2
+    assert calls[0] == (P.nstates, None, 120.0)
+    # the second K-step is handed the norm of the first controller on the new scaled plant (achievable)
+    assert calls[1][0] == P.nstates + 2 and calls[1][1] >= res.history[1].hinf_info["verified_norm"] * (1 - 1e-3)
+
+
+def test_fit_dscale_keeps_roots_in_the_grid_and_damped():
+    """Data that keep falling/rising at both grid ends used to push real roots far off the grid."""
+    w = np.logspace(-2, 2, 41)
+    mag = 1e2 * w ** -1.5 + 1e-1 * w                      # slopes -1.5 and +1 decades/decade
+    opt = DFitOptions(zeta_min=0.1, n_starts=3)
+    for order in (1, 2, 3):
+        fit = fit_dscale(w, mag, order, options=opt)
+        r = fit.roots
+        assert np.all(r.real < 0)
+        assert np.all(np.abs(r) >= w[0] * (1 - 1e-9)) and np.all(np.abs(r) <= w[-1] * (1 + 1e-9))
+        cplx = r[np.abs(r.imag) > 1e-9 * np.abs(r)]
+        assert np.all(-cplx.real / np.abs(cplx) >= 0.1 - 1e-9)     # damping zeta >= zeta_min (and <= 1)
+    assert fit.rms_log10_error < 0.2
+
+
+def test_dk_options_from_project_config(config):
+    opt = DKOptions.from_config(config["designs"]["manip_mu"]["dk"])
+    sec = config["designs"]["manip_mu"]["dk"]
+    assert opt.max_iter == sec["iterations"] and opt.rtol is None
+    assert opt.d_order == sec["d_order"] and opt.dscale_range == tuple(sec["dscale_range"])
+    assert opt.kstep == sec["kstep"] and opt.kstep_time_limit == sec["kstep_time_limit"]
+    with pytest.raises(ConfigError, match="unknown"):
+        DKOptions.from_config({"iteration": 3})
+
+
+# ----------------------------------------------------------------------------- manipulator (5.4.2)
+@pytest.fixture(scope="module")
+def manip_dk(config):
+    """Three D-K iterations of the 5.4.2 design (D order 2: 36-state controllers), project settings."""
+    from dataclasses import replace
+    from lmicontrol.case_studies import manip_mu_omega, manip_mu_problem
+    _, _, P, info = manip_mu_problem(config, "before_delta")
+    opt = replace(DKOptions.from_config(config["designs"]["manip_mu"]["dk"]), max_iter=3)
+    return P, info, dk_iteration(P, info["rp_thesis"], info["nmeas"], info["ncon"], opt,
+                                 omega=manip_mu_omega(config))
+
+
+def test_manipulator_dk_riccati_ksteps(manip_dk):
+    P, info, res = manip_dk
+    assert [h.controller_order for h in res.history] == [12, 36, 36]
+    assert all(h.kstep_method.startswith("riccati") for h in res.history)
+    # iteration 1: gamma of the unscaled plant (LMI kernel measured 5.130, SB10FD bisection 5.1245)
+    assert res.history[0].gamma == pytest.approx(5.1245, rel=2e-3)
+    # mu <= verified scaled norm <= gamma every iteration; D-scaling pays off
+    for h in res.history:
+        assert np.all(h.mu.upper <= h.hinf_info["verified_norm"] * (1 + 1e-6))
+        assert h.hinf_info["verified_norm"] <= h.gamma * (1 + 1e-6)
+    assert res.history[0].mu_peak_upper > 4.0 and res.mu_peak < 1.5
+    # D-scales: stable, minimum phase, roots inside the grid
+    w = res.omega
+    for f in res.history[1].d_fits[:3]:
+        r = f.roots
+        assert np.all(r.real < 0) and np.abs(r).min() >= w[0] * (1 - 1e-9) and np.abs(r).max() <= w[-1] * (1 + 1e-9)
+
+
+def test_manipulator_controller_stability_verdict_is_coordinate_free(manip_dk):
+    """The 36-state controller in coordinates spread over 6 decades: same verdict, same abscissa."""
+    P, info, res = manip_dk
+    K = res.controller
+    st, alpha = closed_loop_stability(P, K, 2, 2)
+    assert st and alpha < 0
+    rng = np.random.default_rng(5)
+    t = 10.0 ** rng.uniform(-3, 3, K.nstates)
+    A, B, C, D = control.ssdata(K)
+    Kbad = control.ss(A * t[None, :] / t[:, None], B / t[:, None], C * t[None, :], D)
+    assert max(np.abs(np.asarray(M)).max() for M in (Kbad.A, Kbad.B, Kbad.C)) > 1e5
+    st2, alpha2 = closed_loop_stability(P, Kbad, 2, 2)
+    assert st2 is st and alpha2 == pytest.approx(alpha, rel=1e-6, abs=1e-9)
