@@ -19,7 +19,7 @@ import numpy as np
 import control
 
 from lmicontrol.analysis.mu import BlockStructure, mu_bounds, mu_frequency_response, worst_case_gain
-from lmicontrol.synthesis.dk_iteration import dk_iteration
+from lmicontrol.synthesis.dk_iteration import DKOptions, dk_iteration
 
 
 def _cm(rng, n, m):
@@ -64,8 +64,8 @@ def main():
     P = siso_dk_plant()
     omega = np.logspace(-2, 3, 100)
     t0 = time.perf_counter()
-    dk = dk_iteration(P, BlockStructure.from_mussv([[1, 1], [1, 1]]), 1, 1, omega=np.logspace(-2, 3, 30),
-                      d_order=1, max_iter=3)
+    dk = dk_iteration(P, BlockStructure.from_mussv([[1, 1], [1, 1]]), 1, 1, DKOptions(d_order=1, max_iter=3),
+                      omega=np.logspace(-2, 3, 30))
     t_dk = time.perf_counter() - t0
     peaks = ", ".join(f"{h.mu_peak_upper:.3f}" for h in dk.history)
     N = dk.closed_loop
