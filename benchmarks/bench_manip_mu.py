@@ -32,7 +32,7 @@ from lmicontrol.config import load_config
 from lmicontrol import case_studies as cs
 from lmicontrol.analysis.mu import worst_case_gain
 from lmicontrol.analysis.reduction import reduce_controller
-from lmicontrol.analysis.verify import balance_realization
+from lmicontrol.analysis.verify import closed_loop_stability
 from lmicontrol.synthesis.dk_iteration import DFitOptions, DKOptions
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -46,13 +46,11 @@ def _fmt(x, p=4):
     return "—" if x is None or (isinstance(x, float) and not np.isfinite(x)) else f"{x:.{p}g}"
 
 
-def q2_stability(closed_loop_sys, q2_deg):
-    """Spectral abscissa of the nominal loop at each q2 (delta = cos, sin closed; balanced first)."""
-    out = []
-    for q in q2_deg:
-        Nq = balance_realization(cs.fixed_q2_closed_loop(closed_loop_sys, np.deg2rad(q)))
-        out.append(float(np.max(np.linalg.eigvals(np.asarray(Nq.A)).real)))
-    return np.array(out)
+def q2_stability(plant, controller, q2_deg):
+    """Spectral abscissa of the nominal loop at each q2: the delta channels of the *plant* closed at
+    (cos q2, sin q2), then the loop with the Gramian-balanced controller (closed_loop_stability)."""
+    return np.array([closed_loop_stability(cs.fixed_q2_closed_loop(plant, np.deg2rad(q)), controller, 2, 2)[1]
+                     for q in q2_deg])
 
 
 def sweep(cfg, args, lines):
@@ -84,7 +82,7 @@ def sweep(cfg, args, lines):
             lines.append(f"| {name} | — | — | {type(exc).__name__}: {exc} | | | | | | {time.perf_counter() - t0:.1f} |")
             continue
         dk = d["dk"]
-        ab = q2_stability(d["closed_loop"], q2)
+        ab = q2_stability(d["plant"], d["controller"], q2)
         methods = sorted({h.kstep_method.split(" (")[0] for h in dk.history})
         peaks = ", ".join(f"{h.mu_peak_upper:.3f}" for h in dk.history)
         lines.append(f"| {name} | {d['controller'].nstates} | {dk.best_iteration} | {peaks} | "
@@ -107,7 +105,7 @@ def design_report(cfg, args, lines):
     # nominal stability for every q2 (1 deg steps)
     t1 = time.perf_counter()
     q2 = np.arange(0.0, 360.0, 1.0)
-    ab = q2_stability(design["closed_loop"], q2)
+    ab = q2_stability(design["plant"], design["controller"], q2)
     timings["q2 stability sweep (360 points)"] = time.perf_counter() - t1
     # per-q2 mu (Figures 5.17-5.18) on a 30-degree grid
     t1 = time.perf_counter()

@@ -126,3 +126,19 @@ def test_stability_verdict_invariant_under_diagonal_similarity():
     # an unstable loop stays unstable
     st, alpha = closed_loop_stability(P, np.array([[-0.5]]), 1, 1)
     assert not st and alpha == pytest.approx(0.5)
+
+
+def test_stability_verdict_of_an_ill_conditioned_riccati_controller(config):
+    """SB10AD controller of the unscaled 5.4.2 plant (entries ~1e9): the raw closed-loop eigenvalues
+    claim instability (+0.43), the true abscissa is the W1 weight pole -0.003 (issue 9: 30- to
+    80-digit arithmetic); the verdict must hold in any state coordinates of the controller."""
+    from lmicontrol.analysis.verify import closed_loop_stability
+    from lmicontrol.case_studies import manip_mu_problem
+    _, _, P, info = manip_mu_problem(config, "before_delta")
+    K, _, _, _ = control.hinfsyn(P, 2, 2)
+    assert max(np.abs(np.asarray(M)).max() for M in (K.A, K.B, K.C)) > 1e8
+    raw = np.max(np.linalg.eigvals(np.asarray(closed_loop(P, K, 2, 2).A)).real)
+    assert raw > 0.1                                          # the double-precision trap
+    for Kx in [K] + [_badly_scaled(control.ss(K), 3, seed) for seed in range(4)]:
+        st, alpha = closed_loop_stability(P, Kx, 2, 2)
+        assert st and alpha == pytest.approx(-0.003, rel=1e-4)

@@ -27,13 +27,14 @@ kernels)::
     balance_realization(sys) -> control.StateSpace
     closed_loop_stability(P, K, nmeas, ncon) -> (bool, float)
 
-Badly scaled controllers.  Riccati controllers of D-scaled plants can have
-entries of order 1e9; the eigenvalues of a closed loop formed from such a
+Badly conditioned controllers.  Riccati controllers near the optimal gamma can
+have entries of order 1e9; the eigenvalues of a closed loop formed from such a
 realization in double precision can be wrong by far more than the stability
-margin.  :func:`balance_realization` (SLICOT TB01ID, a diagonal similarity that
-does not change the transfer function) is applied to the controller before any
-closed loop is formed by :func:`closed_loop_stability`; callers that verify
-such controllers pass the balanced controller to :func:`verify_controller`.
+margin.  :func:`closed_loop_stability` therefore forms the loop with a balanced
+realization of the controller (:func:`balance_realization`: SLICOT TB01ID
+diagonal scaling, or the Gramian-balanced realization of SLICOT AB09MD, which
+does not depend on the controller's state coordinates and is what the
+stability verdict uses).
 """
 from __future__ import annotations
 
@@ -126,24 +127,35 @@ def closed_loop(P, K, nmeas: int, ncon: int) -> control.StateSpace:
     return control.ss(Acl, Bcl, Ccl, Dcl)
 
 
-def balance_realization(sys, maxred: float = 0.0) -> control.StateSpace:
-    """Diagonally balanced realization of ``sys`` (SLICOT TB01ID, ``job = 'A'``).
-
-    ``A~ = T^-1 A T``, ``B~ = T^-1 B``, ``C~ = C T``, ``D~ = D`` with the diagonal
-    ``T`` that makes the rows and columns of ``[[A, B], [C, 0]]`` close in 1-norm.
-    The transfer function is unchanged (exactly, up to the rounding of the
-    power-of-two scaling factors, i.e. not at all).  Systems without states, inputs or
-    outputs are returned unchanged.
+def balance_realization(sys, method: str = "tb01id", *, alpha: float = -1e-8) -> control.StateSpace:
+    """A better-conditioned realization of ``sys`` (same transfer function).
 
     Parameters
     ----------
     sys : control.StateSpace
-    maxred : float
-        TB01ID's ``MAXRED`` (``<= 0``: its default 10).
+    method : {"tb01id", "gramian"}
+        ``"tb01id"``: diagonal similarity ``A~ = T^-1 A T``, ``B~ = T^-1 B``,
+        ``C~ = C T`` of SLICOT TB01ID (``job = 'A'``), making the rows and columns
+        of ``[[A, B], [C, 0]]`` close in 1-norm; same order.
+        ``"gramian"``: square-root balanced realization (SLICOT AB09MD,
+        ``job = 'B'``, full order) of the part with eigenvalues ``Re < alpha``
+        (equal, diagonal controllability and observability Gramians), the other
+        modes kept unchanged.  It does not depend on the state coordinates of
+        ``sys`` (unique up to signs); stable modes that are uncontrollable or
+        unobservable to machine precision are dropped (so the order can
+        decrease; no mode with ``Re >= alpha`` is ever dropped).
+    alpha : float
+        Stability boundary of ``"gramian"``.
 
     Returns
     -------
     control.StateSpace
+        Systems without states, inputs or outputs are returned unchanged.
+
+    Raises
+    ------
+    VerificationError
+        Non-finite entries.
     """
     import slycot
     A, B, C, D = control.ssdata(sys)
@@ -152,19 +164,28 @@ def balance_realization(sys, maxred: float = 0.0) -> control.StateSpace:
         return control.ss(A, B, C, D)
     if not all(np.all(np.isfinite(M)) for M in (A, B, C, D)):
         raise VerificationError("balance_realization: the realization has non-finite (inf/NaN) entries")
-    _, Ab, Bb, Cb, _ = slycot.tb01id(n, m, p, maxred, A.copy(), B.copy(), C.copy(), job="A")
-    return control.ss(Ab, Bb, Cb, D)
+    if method == "tb01id":
+        _, Ab, Bb, Cb, _ = slycot.tb01id(n, m, p, 0.0, A.copy(), B.copy(), C.copy(), job="A")
+        return control.ss(Ab, Bb, Cb, D)
+    if method == "gramian":
+        nr, Ar, Br, Cr, _, _ = slycot.ab09md("C", "B", "N", n, m, p, A.copy(), B.copy(), C.copy(),
+                                             alpha=float(alpha), nr=n, tol=0.0)
+        return control.ss(Ar[:nr, :nr], Br[:nr], Cr[:, :nr], D)
+    raise ValueError(f"balance_realization: method must be 'tb01id' or 'gramian', got {method!r}")
 
 
 def closed_loop_stability(P, K, nmeas: int, ncon: int, *, balance: bool = True,
                           stability_tol: float = 1e-9) -> tuple[bool, float]:
     """Internal stability of ``F_l(P, K)`` from the eigenvalues of its full state matrix.
 
-    With ``balance`` the controller realization is first balanced
-    (:func:`balance_realization`), and the closed-loop state matrix again
-    (TB01ID on ``A`` alone) before its eigenvalues are computed, so the verdict
-    does not depend on the state coordinates of ``K`` (a diagonal similarity of
-    ``K`` gives the same answer).
+    With ``balance`` the controller is first brought to its Gramian-balanced
+    realization (:func:`balance_realization`, ``method="gramian"``; TB01ID if
+    AB09MD fails), so the verdict does not depend on the state coordinates of
+    ``K``.  (Measured on the SB10AD controller of the unscaled 5.4.2 plant,
+    entries up to 2.4e9: the closed loop of the raw realization has a computed
+    abscissa of +0.43, after TB01ID balancing +0.06 ... +0.49 depending on the
+    starting coordinates, after Gramian balancing -0.0030 from every starting
+    coordinate tried -- the true value, -0.003, is the W1 pole.)
 
     Returns
     -------
@@ -172,18 +193,18 @@ def closed_loop_stability(P, K, nmeas: int, ncon: int, *, balance: bool = True,
         ``stable`` (spectral abscissa below ``-stability_tol``) and the spectral
         abscissa of the closed loop (``inf`` if it has non-finite entries).
     """
-    import slycot
     if balance and isinstance(K, (control.StateSpace, control.TransferFunction)):
-        K = balance_realization(control.ss(K))
+        K = control.ss(K)
+        try:
+            K = balance_realization(K, "gramian")
+        except Exception:  # noqa: BLE001 - slycot failure: fall back to the diagonal balancing
+            K = balance_realization(K, "tb01id")
     cl = closed_loop(P, K, nmeas, ncon)
     A = np.asarray(cl.A, float)
     if A.size == 0:
         return True, -np.inf
     if not np.all(np.isfinite(A)):
         return False, float("inf")
-    if balance:
-        n = A.shape[0]
-        _, A, _, _, _ = slycot.tb01id(n, 1, 1, 0.0, A.copy(), np.zeros((n, 1)), np.zeros((1, n)), job="N")
     alpha = float(np.max(np.linalg.eigvals(A).real))
     return bool(alpha < -stability_tol), alpha
 
