@@ -36,7 +36,7 @@ MARKER = "<!-- bench_dkpy.py section -->"
 
 
 # ----------------------------------------------------------------------------- worker (dkpy venv)
-def worker(plant_file, out_file, kstep, iterations, order):
+def worker(plant_file, out_file, kstep, iterations, order, ssv_solver):
     import control
     import dkpy
 
@@ -61,7 +61,9 @@ def worker(plant_file, out_file, kstep, iterations, order):
             return super()._get_fit_order(iteration, omega, mu_omega, D_l_omega, D_r_omega, P, K, block_structure)
 
     synth = dkpy.HinfSynSlicot() if kstep == "slicot" else dkpy.HinfSynLmiBisection()
-    dk = Logged(controller_synthesis=synth, structured_singular_value=dkpy.SsvLmiBisection(n_jobs=1),
+    ssv = dkpy.SsvLmiBisection(n_jobs=1) if ssv_solver == "default" else \
+        dkpy.SsvLmiBisection(n_jobs=1, solver_params={"solver": ssv_solver})
+    dk = Logged(controller_synthesis=synth, structured_singular_value=ssv,
                 d_scale_fit=dkpy.DScaleFitSlicot(), n_iterations=iterations, fit_order=order)
     emit(event="start", kstep=kstep, dkpy_version=getattr(dkpy, "__version__", "0.1.9"))
     try:
@@ -73,17 +75,18 @@ def worker(plant_file, out_file, kstep, iterations, order):
 
 
 # ----------------------------------------------------------------------------- driver (project venv)
-def run_variant(python, plant_file, kstep, iterations, order, timeout, tmp):
-    out_file = Path(tmp) / f"dkpy_{kstep}.jsonl"
+def run_variant(python, plant_file, kstep, iterations, order, timeout, tmp, ssv_solver="default"):
+    out_file = Path(tmp) / f"dkpy_{kstep}_{ssv_solver}.jsonl"
     env = dict(os.environ, OMP_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1", MKL_NUM_THREADS="1")
     env.pop("PYTHONPATH", None)
     t0 = time.perf_counter()
     status = "finished"
-    err_file = Path(tmp) / f"dkpy_{kstep}.stderr"
+    err_file = Path(tmp) / f"dkpy_{kstep}_{ssv_solver}.stderr"
     try:
         with open(err_file, "w") as err:
             proc = subprocess.run([python, __file__, "--worker", str(plant_file), str(out_file), "--kstep", kstep,
-                                   "--iterations", str(iterations), "--order", str(order)],
+                                   "--iterations", str(iterations), "--order", str(order),
+                                   "--ssv-solver", ssv_solver],
                                   env=env, timeout=timeout, check=False, stdout=subprocess.DEVNULL, stderr=err)
         if proc.returncode != 0:
             status = f"worker exited with code {proc.returncode}"
@@ -130,11 +133,13 @@ def main(argv=None):
     ap.add_argument("--order", type=int, default=2)
     ap.add_argument("--python", default="/work/venv-dkpy/bin/python", help="interpreter of the dkpy venv")
     ap.add_argument("--timeout", type=float, default=300.0, help="cap (s) of each dkpy run")
-    ap.add_argument("--variants", nargs="*", default=["slicot", "lmi"])
+    ap.add_argument("--variants", nargs="*", default=["slicot:default", "lmi:default", "slicot:SCS"],
+                    help="K-step:mu-solver pairs (K-step slicot|lmi; cvxpy solver of SsvLmiBisection or 'default')")
+    ap.add_argument("--ssv-solver", default="default", help=argparse.SUPPRESS)
     ap.add_argument("--output", default=str(ROOT / "benchmarks" / "mu_design_results.md"))
     args = ap.parse_args(argv)
     if args.worker:
-        worker(args.worker[0], args.worker[1], args.kstep, args.iterations, args.order)
+        worker(args.worker[0], args.worker[1], args.kstep, args.iterations, args.order, args.ssv_solver)
         return
     import control
     from lmicontrol.config import load_config
@@ -151,10 +156,12 @@ def main(argv=None):
         plant_file = Path(tmp) / "plant.npz"
         A, B, C, D = control.ssdata(P)
         np.savez(plant_file, A=A, B=B, C=C, D=D, omega=omega)
-        for kstep in args.variants:
+        for variant in args.variants:
+            kstep, ssv_solver = (variant.split(":") + ["default"])[:2]
             status, wall, recs = run_variant(args.python, plant_file, kstep, args.iterations, args.order,
-                                             args.timeout, tmp)
+                                             args.timeout, tmp, ssv_solver)
             name = {"slicot": "HinfSynSlicot (control.hinfsyn, SB10AD)", "lmi": "HinfSynLmiBisection"}[kstep]
+            name += f", μ solver {ssv_solver}"
             events = [r for r in recs if r.get("event") in ("error", "done")]
             end = (events[-1].get("error") or f"done, returned μ {events[-1].get('mu_peak')}") if events else status
             lines.append(f"### K-step {name}: {status}, wall {wall:.0f} s; outcome: {end}\n")
@@ -170,7 +177,7 @@ def main(argv=None):
             if not rows:
                 lines.append("| — | | | no iterate completed | | | | |")
             lines.append("")
-            print(f"dkpy {kstep}: {status}, {len(rows)} iterates", file=sys.stderr, flush=True)
+            print(f"dkpy {variant}: {status}, {len(rows)} iterates", file=sys.stderr, flush=True)
     text = "\n".join(lines) + "\n"
     out = Path(args.output)
     old = out.read_text() if out.exists() else ""

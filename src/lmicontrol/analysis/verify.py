@@ -168,8 +168,14 @@ def balance_realization(sys, method: str = "tb01id", *, alpha: float = -1e-8) ->
         _, Ab, Bb, Cb, _ = slycot.tb01id(n, m, p, 0.0, A.copy(), B.copy(), C.copy(), job="A")
         return control.ss(Ab, Bb, Cb, D)
     if method == "gramian":
-        nr, Ar, Br, Cr, _, _ = slycot.ab09md("C", "B", "N", n, m, p, A.copy(), B.copy(), C.copy(),
-                                             alpha=float(alpha), nr=n, tol=0.0)
+        import warnings
+        from slycot.exceptions import SlycotResultWarning
+        with warnings.catch_warnings():
+            # "selected order greater than the minimal order": expected, the non-minimal stable
+            # modes are dropped (documented above)
+            warnings.simplefilter("ignore", SlycotResultWarning)
+            nr, Ar, Br, Cr, _, _ = slycot.ab09md("C", "B", "N", n, m, p, A.copy(), B.copy(), C.copy(),
+                                                 alpha=float(alpha), nr=n, tol=0.0)
         return control.ss(Ar[:nr, :nr], Br[:nr], Cr[:, :nr], D)
     raise ValueError(f"balance_realization: method must be 'tb01id' or 'gramian', got {method!r}")
 

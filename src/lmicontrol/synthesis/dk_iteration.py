@@ -4,25 +4,35 @@ The iteration alternates (thesis 3.6.1)
 
     min_K ( min_{D in D} || D F_l(P, K) D^-1 ||_inf )
 
-between a **K-step** (H-infinity synthesis, :func:`~lmicontrol.synthesis.hinf_lmi.hinfsyn_lmi`,
-on the D-scaled plant ``D_L(s) P D_R(s)^-1``) and a **D-step** (mu analysis of the
-closed loop ``N = F_l(P, K)`` on a frequency grid, then a fit of every
-frequency-dependent D-scale magnitude ``|d_i(j w)|`` by a stable,
-minimum-phase real-rational ``d_i(s)``).  Steps of the thesis:
+between a **K-step** (H-infinity synthesis on the D-scaled plant
+``D_L(s) P D_R(s)^-1``) and a **D-step** (mu analysis of the closed loop
+``N = F_l(P, K)`` on a frequency grid, then a fit of every frequency-dependent
+D-scale magnitude ``|d_i(j w)|`` by a stable, minimum-phase real-rational
+``d_i(s)``).  Steps of the thesis:
 
 1. model the plant ``P`` (inputs ``[w, u]``, outputs ``[z, y]``; ``w``/``z`` ordered
    as the blocks of the structure, the last block usually the performance block);
 2. K-step on the unscaled plant (iteration 1 = the plain H-infinity design);
 3. mu analysis of ``F_l(P, K)``, D-scales saved per frequency;
-4. fit ``d_i(s)`` of order ``d_order`` to ``|d_i(j w)|``
-   (:func:`fit_dscale`);
+4. fit ``d_i(s)`` of order ``d_order`` to ``|d_i(j w)|`` (:func:`fit_dscale`), the
+   data optionally clipped to a range relative to the last block
+   (``DKOptions.dscale_range``);
 5. absorb ``D_L(s) = diag(d_i(s) I_{n_z,i})`` and ``D_R(s)^-1 = diag(d_i(s)^-1 I_{n_w,i})``
    into the plant (:func:`scale_plant`): the plant, and hence the full-order
    controller, grows by ``sum_i order_i (n_z,i + n_w,i)`` states -- "twice the
    number of states in D(s)" of the thesis for square blocks;
 6. K-step on the scaled plant;
-7. back to 3 until the peak mu upper bound fails to improve by the relative
-   amount ``rtol`` (or ``max_iter``); the best iterate is returned.
+7. back to 3, for a fixed number of iterations (``rtol = None``; the iteration
+   is not monotone) or until the peak mu upper bound fails to improve by
+   ``rtol``; the best iterate (smallest peak mu upper bound) is returned.
+
+K-steps (:class:`DKOptions`, ``kstep``): the two-Riccati formulas (SLICOT SB10FD
+in a verified gamma bisection, :func:`riccati_kstep`, as the mu-Toolbox's
+``dkit``), the LMI kernel :func:`lmi_kstep` (``hinfsyn_lmi``, for plants that
+violate the Riccati assumptions), ``"auto"`` (Riccati, LMI fallback) or any
+callable; every K-step has a wall-clock time limit and the method that produced
+each controller is logged.  The bisection of the next K-step starts from the
+norm of the current controller on the new scaled plant (an achievable level).
 
 Blocks.  The D-step uses scalar scalings ``d_i(s) I``: a structure with repeated
 scalar blocks ``delta I_r`` is replaced for the iteration by ``r`` independent
@@ -31,15 +41,15 @@ exact full Hermitian D-set, so every bound stays valid), and real blocks are
 treated as complex (as the thesis did).  The final analysis of the best
 controller is repeated with the *true* structure (full ``D_i``).
 
-Guarantees checked on every iterate: every controller comes from
-``hinfsyn_lmi`` (its own verification on the scaled plant); the closed loop on
-the *unscaled* plant is verified internally stable
-(:func:`~lmicontrol.analysis.verify.verify_controller`); and, because
-``F_l(D_L P D_R^-1, K) = D_L F_l(P, K) D_R^-1`` and the fitted ``D(j w)`` is an
-admissible constant scaling at every frequency, the mu upper bound of the
-closed loop is below the K-step level ``gamma`` at every frequency (fitting
-errors only make ``gamma`` larger than the previous mu peak, never invalidate
-the bound).
+Guarantees checked on every iterate: every controller is verified by its
+K-step on the scaled plant (stable closed loop, norm by AB13DD at most gamma);
+the closed loop on the *unscaled* plant is checked internally stable
+(:func:`~lmicontrol.analysis.verify.closed_loop_stability`, balanced
+controller); and, because ``F_l(D_L P D_R^-1, K) = D_L F_l(P, K) D_R^-1`` and the
+fitted ``D(j w)`` is an admissible constant scaling at every frequency, the mu
+upper bound of the closed loop is below the K-step level ``gamma`` at every
+frequency (fitting errors and the clip only make ``gamma`` larger than the
+previous mu peak, never invalidate the bound).
 """
 from __future__ import annotations
 
