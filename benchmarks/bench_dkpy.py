@@ -92,10 +92,11 @@ def run_variant(python, plant_file, kstep, iterations, order, timeout, tmp, ssv_
             status = f"worker exited with code {proc.returncode}"
     except subprocess.TimeoutExpired:
         status = f"killed after {timeout:g} s"
-    tail = [ln for ln in err_file.read_text().splitlines() if ln.strip()][-3:] if err_file.exists() else []
-    status += ("; stderr: " + " / ".join(t.strip()[:200] for t in tail)) if tail else ""
     wall = time.perf_counter() - t0
     recs = [json.loads(line) for line in out_file.read_text().splitlines()] if out_file.exists() else []
+    if not any(r.get("event") in ("done", "error") for r in recs) and err_file.exists():
+        tail = [ln for ln in err_file.read_text().splitlines() if ln.strip()][-3:]
+        status += ("; stderr: " + " / ".join(t.strip()[:200] for t in tail)) if tail else ""
     return status, wall, recs
 
 
