@@ -24,6 +24,17 @@ kernels)::
 
     closed_loop(P, K, nmeas, ncon) -> control.StateSpace
     verify_controller(P, K, nmeas, ncon, gamma, rtol=1e-6, ...) -> dict
+    balance_realization(sys) -> control.StateSpace
+    closed_loop_stability(P, K, nmeas, ncon) -> (bool, float)
+
+Badly conditioned controllers.  Riccati controllers near the optimal gamma can
+have entries of order 1e9; the eigenvalues of a closed loop formed from such a
+realization in double precision can be wrong by far more than the stability
+margin.  :func:`closed_loop_stability` therefore forms the loop with a balanced
+realization of the controller (:func:`balance_realization`: SLICOT TB01ID
+diagonal scaling, or the Gramian-balanced realization of SLICOT AB09MD, which
+does not depend on the controller's state coordinates and is what the
+stability verdict uses).
 """
 from __future__ import annotations
 
@@ -36,7 +47,8 @@ from ..errors import VerificationError
 from ..interconnect import closed_loop, partition_plant
 from .norms import hamiltonian_matrix, hinf_norm, hinf_norm_hamiltonian, spectral_abscissa
 
-__all__ = ["closed_loop", "verify_controller", "partition_plant", "frequency_sweep_norm", "VerifyOptions"]
+__all__ = ["closed_loop", "verify_controller", "partition_plant", "frequency_sweep_norm", "VerifyOptions",
+           "balance_realization", "closed_loop_stability"]
 
 
 @dataclass(frozen=True)
@@ -72,6 +84,94 @@ class VerifyOptions:
             raise ValueError(f"VerifyOptions: n_points must be a non-negative integer, got {self.n_points}")
 
 
+def balance_realization(sys, method: str = "tb01id", *, alpha: float = -1e-8) -> control.StateSpace:
+    """A better-conditioned realization of ``sys`` (same transfer function).
+
+    Parameters
+    ----------
+    sys : control.StateSpace
+    method : {"tb01id", "gramian"}
+        ``"tb01id"``: diagonal similarity ``A~ = T^-1 A T``, ``B~ = T^-1 B``,
+        ``C~ = C T`` of SLICOT TB01ID (``job = 'A'``), making the rows and columns
+        of ``[[A, B], [C, 0]]`` close in 1-norm; same order.
+        ``"gramian"``: square-root balanced realization (SLICOT AB09MD,
+        ``job = 'B'``, full order) of the part with eigenvalues ``Re < alpha``
+        (equal, diagonal controllability and observability Gramians), the other
+        modes kept unchanged.  It does not depend on the state coordinates of
+        ``sys`` (unique up to signs); stable modes that are uncontrollable or
+        unobservable to machine precision are dropped (so the order can
+        decrease; no mode with ``Re >= alpha`` is ever dropped).
+    alpha : float
+        Stability boundary of ``"gramian"``.
+
+    Returns
+    -------
+    control.StateSpace
+        Systems without states, inputs or outputs are returned unchanged.
+
+    Raises
+    ------
+    VerificationError
+        Non-finite entries.
+    """
+    import slycot
+    A, B, C, D = control.ssdata(sys)
+    n, m, p = A.shape[0], B.shape[1], C.shape[0]
+    if n == 0 or m == 0 or p == 0:
+        return control.ss(A, B, C, D)
+    if not all(np.all(np.isfinite(M)) for M in (A, B, C, D)):
+        raise VerificationError("balance_realization: the realization has non-finite (inf/NaN) entries")
+    if method == "tb01id":
+        _, Ab, Bb, Cb, _ = slycot.tb01id(n, m, p, 0.0, A.copy(), B.copy(), C.copy(), job="A")
+        return control.ss(Ab, Bb, Cb, D)
+    if method == "gramian":
+        import warnings
+        from slycot.exceptions import SlycotResultWarning
+        with warnings.catch_warnings():
+            # "selected order greater than the minimal order": expected, the non-minimal stable
+            # modes are dropped (documented above)
+            warnings.simplefilter("ignore", SlycotResultWarning)
+            nr, Ar, Br, Cr, _, _ = slycot.ab09md("C", "B", "N", n, m, p, A.copy(), B.copy(), C.copy(),
+                                                 alpha=float(alpha), nr=n, tol=0.0)
+        return control.ss(Ar[:nr, :nr], Br[:nr], Cr[:, :nr], D)
+    raise ValueError(f"balance_realization: method must be 'tb01id' or 'gramian', got {method!r}")
+
+
+def closed_loop_stability(P, K, nmeas: int, ncon: int, *, balance: bool = True,
+                          stability_tol: float = 1e-9) -> tuple[bool, float]:
+    """Internal stability of ``F_l(P, K)`` from the eigenvalues of its full state matrix.
+
+    With ``balance`` the controller is first brought to its Gramian-balanced
+    realization (:func:`balance_realization`, ``method="gramian"``; TB01ID if
+    AB09MD fails), so the verdict does not depend on the state coordinates of
+    ``K``.  (Measured on the SB10AD controller of the unscaled 5.4.2 plant,
+    entries up to 2.4e9: the closed loop of the raw realization has a computed
+    abscissa of +0.43, after TB01ID balancing +0.06 ... +0.49 depending on the
+    starting coordinates, after Gramian balancing -0.0030 from every starting
+    coordinate tried -- the true value, -0.003, is the W1 pole.)
+
+    Returns
+    -------
+    (bool, float)
+        ``stable`` (spectral abscissa below ``-stability_tol``) and the spectral
+        abscissa of the closed loop (``inf`` if it has non-finite entries).
+    """
+    if balance and isinstance(K, (control.StateSpace, control.TransferFunction)):
+        K = control.ss(K)
+        try:
+            K = balance_realization(K, "gramian")
+        except Exception:  # noqa: BLE001 - slycot failure: fall back to the diagonal balancing
+            K = balance_realization(K, "tb01id")
+    cl = closed_loop(P, K, nmeas, ncon)
+    A = np.asarray(cl.A, float)
+    if A.size == 0:
+        return True, -np.inf
+    if not np.all(np.isfinite(A)):
+        return False, float("inf")
+    alpha = float(np.max(np.linalg.eigvals(A).real))
+    return bool(alpha < -stability_tol), alpha
+
+
 def frequency_sweep_norm(sys, n_grid: int = 600, refine: int = 60, extra_frequencies=()) -> float:
     """Lower bound of the H-infinity norm of a stable system by a refined frequency sweep.
 
@@ -79,8 +179,10 @@ def frequency_sweep_norm(sys, n_grid: int = 600, refine: int = 60, extra_frequen
     magnitudes (plus ``w = 0`` and the feedthrough), then a golden-section
     refinement around the largest grid values; the resonance frequencies
     ``|Im lambda|`` of ``A`` and ``extra_frequencies`` (e.g. the peak reported by
-    ``linfnorm``) are added to the grid.  Uses a Schur form of ``A`` so
-    each evaluation is a triangular solve (robust for stiff systems).
+    ``linfnorm``) are added to the grid; ``w = 0`` and ``w = inf`` in
+    ``extra_frequencies`` are evaluated directly (``G(0)``, ``D``), not refined on
+    the log scale.  Uses a Schur form of ``A`` so each evaluation is a
+    triangular solve (robust for stiff systems).
     """
     import scipy.linalg as sla
     A, B, C, D = control.ssdata(sys)
@@ -103,7 +205,10 @@ def frequency_sweep_norm(sys, n_grid: int = 600, refine: int = 60, extra_frequen
     grid = np.unique(np.concatenate([np.logspace(np.log10(lo), np.log10(hi), n_grid),
                                      np.abs(poles.imag[np.abs(poles.imag) > 0]),
                                      np.abs(np.asarray(extra_frequencies, float))]))
-    grid = grid[np.isfinite(grid)]      # linfnorm reports an infinite peak frequency for D-dominated norms
+    # linfnorm reports an infinite peak frequency for D-dominated norms and w = 0 for DC peaks;
+    # the refinement works on log10(w), so only finite positive frequencies enter the grid
+    # (w = 0 and w = inf are covered by sv(0) and ||D|| below)
+    grid = grid[np.isfinite(grid) & (grid > 0)]
     n_grid = grid.size
     vals = np.array([sv(w) for w in grid])
     best = max(float(vals.max()), sv(0.0), float(np.linalg.norm(D, 2)))
