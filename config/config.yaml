@@ -105,6 +105,54 @@ designs:
       kstep: riccati       # SB10FD in a verified gamma bisection
       kstep_time_limit: 20.0           # s per K-step
       omega: {decades: [-3.0, 3.0], points: 61}   # rad/s grid of the mu analysis and the D fit
+    analysis:              # mu analysis of the design (Figures 5.13-5.19); numbers not in the thesis are marked
+      alpha_points: 12               # Figure 5.15: alpha from 0 to alpha_fraction / mu_RS (thesis: up to 1/mu_RS = 0.78)
+      alpha_fraction: 0.99
+      step_amplitude: [0.01, 0.01]   # rad, Figure 5.16 (as Figure 5.7; not stated for 5.16)
+      step_horizon: 25.0             # s
+      step_points: 2501
+      q2_sweep: {start: 0.0, stop: 350.0, step: 10.0}   # deg, Figures 5.17-5.18 (one job per q2; thesis grid not stated)
+      q2_stability_step: 1.0         # deg: nominal stability checked for q2 = 0, 1, ..., 359
+      q2_deg: [0.0, 30.0, 90.0, 180.0, 210.0]   # Figure 5.19 (not stated in the thesis; 30 and 210 are the extremes of det H)
+      omega_range: [1.0e-4, 1.0e+5]  # rad/s, Figure 5.19
+    nonlinear:             # Figures 5.20 and 5.28: (30, 60) to (45, 30) deg
+      initial_deg: [30.0, 60.0]
+      target_deg: [45.0, 30.0]
+      t_final: 25.0
+      dt: 1.0e-3
+      method: trapezoidal
+      iteration: newton
+    comparison:            # Figure 5.27: the move of the H-infinity and LPV runs, (0, 0) to (30, 60) deg
+      initial_deg: [0.0, 0.0]
+      target_deg: [30.0, 60.0]
+      t_final: 25.0
+      dt: 1.0e-3
+      method: trapezoidal
+      iteration: newton
+  manip_mu_r15:            # section 5.5: the mu controller reduced to 15 states (Figure 5.29)
+    method: reduction
+    source: manip_mu
+    order: 15
+    reduction: balance     # balanced truncation (thesis: "balanced model reduction via truncated and Schur methods")
+    nonlinear:
+      initial_deg: [30.0, 60.0]
+      target_deg: [45.0, 30.0]
+      t_final: 25.0
+      dt: 1.0e-3
+      method: trapezoidal
+      iteration: newton
+  manip_mu_r10:            # section 5.5: reduced to 10 states (Figure 5.30)
+    method: reduction
+    source: manip_mu
+    order: 10
+    reduction: balance
+    nonlinear:
+      initial_deg: [30.0, 60.0]
+      target_deg: [45.0, 30.0]
+      t_final: 25.0
+      dt: 1.0e-3
+      method: trapezoidal
+      iteration: newton
   manip_lpv:               # section 5.4.3 (weights as printed there)
     method: polytopic          # polytopic gain scheduling (4.2)
     weights:

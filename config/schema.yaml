@@ -34,9 +34,32 @@ $defs:
   weights:
     type: object
     additionalProperties: {$ref: "#/$defs/weight"}
+  manip_move:
+    description: a nonlinear manipulator run from initial_deg to target_deg (degrees)
+    type: object
+    required: [initial_deg, target_deg, t_final, dt, method]
+    properties:
+      initial_deg: {$ref: "#/$defs/interval"}
+      target_deg: {$ref: "#/$defs/interval"}
+      t_final: {$ref: "#/$defs/positive"}
+      dt: {$ref: "#/$defs/positive"}
+      method: {enum: [trapezoidal, scipy]}
+      iteration: {enum: [fixed-point, newton]}
+    additionalProperties: false
+  reduced_design:
+    description: a controller reduced from another design (section 5.5)
+    type: object
+    required: [method, source, order, reduction, nonlinear]
+    properties:
+      method: {const: reduction}
+      source: {type: string}
+      order: {type: integer, minimum: 1}
+      reduction: {enum: [balance, schur]}
+      nonlinear: {$ref: "#/$defs/manip_move"}
+    additionalProperties: false
   method:
     description: synthesis method of a design; selects the synthesis rule of the pipeline
-    enum: [hinf_lmi, lft, polytopic, dk, lpv_grid]
+    enum: [hinf_lmi, lft, polytopic, dk, lpv_grid, reduction]
 
 properties:
   numerics:
@@ -219,6 +242,33 @@ properties:
                   points: {type: integer, minimum: 2}
                 additionalProperties: false
             additionalProperties: false
+          analysis:
+            type: object
+            required: [alpha_points, alpha_fraction, step_amplitude, step_horizon, step_points, q2_sweep,
+                       q2_stability_step, q2_deg, omega_range]
+            properties:
+              alpha_points: {type: integer, minimum: 2}
+              alpha_fraction: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+              step_amplitude: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
+              step_horizon: {$ref: "#/$defs/positive"}
+              step_points: {type: integer, minimum: 2}
+              q2_sweep:
+                type: object
+                required: [start, stop, step]
+                properties:
+                  start: {type: number}
+                  stop: {type: number}
+                  step: {$ref: "#/$defs/positive"}
+                additionalProperties: false
+              q2_stability_step: {$ref: "#/$defs/positive"}
+              q2_deg: {type: array, items: {type: number}, minItems: 1}
+              omega_range: {type: array, items: {$ref: "#/$defs/positive"}, minItems: 2, maxItems: 2}
+            additionalProperties: false
+          nonlinear: {$ref: "#/$defs/manip_move"}
+          comparison: {$ref: "#/$defs/manip_move"}
+        additionalProperties: false
+      manip_mu_r15: {$ref: "#/$defs/reduced_design"}
+      manip_mu_r10: {$ref: "#/$defs/reduced_design"}
       manip_lpv:
         type: object
         required: [method, weights, synthesis, lpv_step, nonlinear]

@@ -142,3 +142,22 @@ def test_stability_verdict_of_an_ill_conditioned_riccati_controller(config):
     for Kx in [K] + [_badly_scaled(control.ss(K), 3, seed) for seed in range(4)]:
         st, alpha = closed_loop_stability(P, Kx, 2, 2)
         assert st and alpha == pytest.approx(-0.003, rel=1e-4)
+
+
+def test_hamiltonian_below_ab13dd_is_settled_by_the_refined_sweep(monkeypatch):
+    """A Hamiltonian bisection that stops below AB13DD (rounding on stiff loops, issue 13) does not
+    reject a valid controller when the refined sweep reaches AB13DD's value -- and still rejects
+    when the sweep disagrees too."""
+    import lmicontrol.analysis.verify as verify
+    P = _plant()
+    K, CL, gam, _ = control.hinfsyn(P, 1, 1)
+    true_norm = control.linfnorm(CL)[0]
+    monkeypatch.setattr(verify, "hinf_norm_hamiltonian", lambda sys, rtol=1e-7: 0.9 * true_norm)
+    res = verify.verify_controller(P, K, 1, 1, gamma=gam * 1.001, raise_on_failure=False)
+    assert res["ok"], res["message"]
+    assert res["norm_hamiltonian"] == pytest.approx(0.9 * true_norm)
+    assert res["norm_sweep"] == pytest.approx(true_norm, rel=1e-3)
+    assert res["verified_norm"] == pytest.approx(true_norm, rel=1e-6)
+    monkeypatch.setattr(verify, "frequency_sweep_norm", lambda sys, **kw: 0.8 * true_norm)
+    bad = verify.verify_controller(P, K, 1, 1, gamma=gam * 1.001, raise_on_failure=False)
+    assert not bad["ok"] and "disagree" in bad["message"]

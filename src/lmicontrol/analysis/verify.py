@@ -330,6 +330,17 @@ def verify_controller(P, K, nmeas: int, ncon: int, gamma: float | None, rtol: fl
             g_x = frequency_sweep_norm(cl, extra_frequencies=[w_peak])
             out["norm_sweep"] = g_x
             method = "refined frequency sweep (Hamiltonian test unreliable: stiff closed loop)"
+        if g_x < g_lin and abs(g_lin - g_x) > crosscheck_rtol * g_lin and "norm_sweep" not in out:
+            # The Hamiltonian bisection stopped below AB13DD.  On loops with controller poles far
+            # above the peak (D12 = 0: no control penalty) rounding moves its imaginary-axis
+            # eigenvalues off the axis by more than its threshold.  A refined sweep can only
+            # under-estimate the norm: if it reaches AB13DD's value, AB13DD is confirmed.
+            g_s = frequency_sweep_norm(cl, extra_frequencies=[w_peak])
+            out["norm_sweep"] = g_s
+            if abs(g_lin - g_s) <= crosscheck_rtol * max(g_lin, g_s, 1e-12):
+                g_x = g_s
+                method = (f"refined frequency sweep (Hamiltonian bisection {out['norm_hamiltonian']:.6g} "
+                          "below AB13DD and the sweep: stiff closed loop)")
         out["verified_norm"] = max(g_lin, g_x)
         out["norm_method"] = f"max(linfnorm, {method})"
         if abs(g_lin - g_x) > crosscheck_rtol * max(g_lin, g_x, 1e-12):
