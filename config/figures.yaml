@@ -18,24 +18,24 @@ figures:
   fig5_10: {number: '5.10', kind: computed, status: implemented, rule: plot_manip_hinf_frequency, caption: 'Complementary Sensitivity T for different q_2 using the same controller'}
   fig5_11: {number: '5.11', kind: computed, status: implemented, rule: plot_manip_nonlinear, caption: 'Nonlinear simulation with \mathcal{H}_∞ Controller'}
   fig5_12: {number: '5.12', kind: diagram, status: implemented, rule: diagram, caption: 'Perturbed System with Multiplicative Uncertainty used for μ -Synthesis'}
-  fig5_13: {number: '5.13', kind: computed, status: planned, caption: 'Robust Stability μ plot'}
-  fig5_14: {number: '5.14', kind: computed, status: planned, caption: 'Robust Performance μ plot'}
-  fig5_15: {number: '5.15', kind: computed, status: planned, caption: 'Worst-Case Performance Degradation'}
-  fig5_16: {number: '5.16', kind: computed, status: planned, caption: 'Step response and control signal for worst-case perturbation'}
-  fig5_17: {number: '5.17', kind: computed, status: planned, caption: 'Actual Worst-Case Performance Bound at Different q_2'}
-  fig5_18: {number: '5.18', kind: computed, status: planned, caption: 'Actual Worst-Case Stability Bound'}
-  fig5_19: {number: '5.19', kind: computed, status: planned, caption: 'Sensitivity S and Weighting function W_1^{-1}'}
-  fig5_20: {number: '5.20', kind: computed, status: planned, caption: 'Nonlinear simulation of μ -controller when commanded to move from (30,60) to (45,30)'}
+  fig5_13: {number: '5.13', kind: computed, status: implemented, rule: plot_manip_mu, caption: 'Robust Stability μ plot'}
+  fig5_14: {number: '5.14', kind: computed, status: implemented, rule: plot_manip_mu, caption: 'Robust Performance μ plot'}
+  fig5_15: {number: '5.15', kind: computed, status: implemented, rule: plot_manip_mu, caption: 'Worst-Case Performance Degradation'}
+  fig5_16: {number: '5.16', kind: computed, status: implemented, rule: plot_manip_mu, caption: 'Step response and control signal for worst-case perturbation'}
+  fig5_17: {number: '5.17', kind: computed, status: implemented, rule: plot_manip_mu, caption: 'Actual Worst-Case Performance Bound at Different q_2'}
+  fig5_18: {number: '5.18', kind: computed, status: implemented, rule: plot_manip_mu, caption: 'Actual Worst-Case Stability Bound'}
+  fig5_19: {number: '5.19', kind: computed, status: implemented, rule: plot_manip_mu, caption: 'Sensitivity S and Weighting function W_1^{-1}'}
+  fig5_20: {number: '5.20', kind: computed, status: implemented, rule: plot_manip_nonlinear, caption: 'Nonlinear simulation of μ -controller when commanded to move from (30,60) to (45,30)'}
   fig5_21: {number: '5.21', kind: diagram, status: implemented, rule: diagram, options: {time_constant: manipulator/lpv/prefilter_time_constant}, caption: 'Pre-filtering of control signal'}
   fig5_22: {number: '5.22', kind: diagram, status: implemented, rule: diagram, options: {time_constant: manipulator/lpv/prefilter_time_constant}, caption: 'Control structure for gain-scheduled controller design'}
   fig5_23: {number: '5.23', kind: diagram, status: implemented, rule: diagram, options: {time_constant: manipulator/lpv/prefilter_time_constant, parameter_bounds: manipulator/lpv/parameter_bounds}, caption: 'Augmented plant interconnection'}
   fig5_24: {number: '5.24', kind: computed, status: implemented, rule: plot_fig5_24, caption: 'Variation of parameters used for simulation'}
   fig5_25: {number: '5.25', kind: computed, status: implemented, rule: plot_manip_lpv, caption: 'Step Response of the system with the gain-scheduled controller to a small signal of (0.01,0.01)'}
   fig5_26: {number: '5.26', kind: computed, status: implemented, rule: plot_manip_lpv, caption: 'Nonlinear simulation with gain-scheduled controller'}
-  fig5_27: {number: '5.27', kind: computed, status: planned, caption: 'Comparison of different controllers : \mathcal{H}_∞ (dashed), Robust (dotted), LPV (solid)'}
-  fig5_28: {number: '5.28', kind: computed, status: planned, caption: 'Response of nonlinear system with 36 th order controller'}
-  fig5_29: {number: '5.29', kind: computed, status: planned, caption: 'Response of nonlinear system with 15 th order controller'}
-  fig5_30: {number: '5.30', kind: computed, status: planned, caption: 'Response of nonlinear system with 10 th order controller'}
+  fig5_27: {number: '5.27', kind: computed, status: implemented, rule: plot_fig5_27, caption: 'Comparison of different controllers : \mathcal{H}_∞ (dashed), Robust (dotted), LPV (solid)'}
+  fig5_28: {number: '5.28', kind: computed, status: implemented, rule: plot_manip_nonlinear, caption: 'Response of nonlinear system with 36 th order controller'}
+  fig5_29: {number: '5.29', kind: computed, status: implemented, rule: plot_manip_nonlinear, caption: 'Response of nonlinear system with 15 th order controller'}
+  fig5_30: {number: '5.30', kind: computed, status: implemented, rule: plot_manip_nonlinear, caption: 'Response of nonlinear system with 10 th order controller'}
   fig6_1: {number: '6.1', kind: diagram, status: implemented, rule: diagram, caption: 'Rotational Actuator to control a translational oscillator'}
   fig6_2: {number: '6.2', kind: computed, status: implemented, rule: plot_fig6_2, caption: 'σ -plot of the mapping $d \rightarrow [\theta \ z]^T$'}
   fig6_3: {number: '6.3', kind: diagram, status: implemented, rule: diagram, options: {theta_deg: designs/rtac_hinf/theta_deg}, caption: 'System Interconnection for \mathcal{H}_∞ Design'}

@@ -1,6 +1,7 @@
 """Nonlinear simulation of the manipulator with an LTI controller (Figures 5.11, 5.20, 5.28-5.30).
 
-Settings: ``designs/<design>/nonlinear`` of the design named by the rule (params ``design``).
+Settings: ``designs/<design>/<section>`` of the design named by the rule (params ``design`` and
+``section``, default ``nonlinear``).
 """
 import numpy as np
 
@@ -11,7 +12,7 @@ from lmicontrol.simulation import LTIController, simulate_closed_loop, tracking_
 from lmicontrol.analysis.responses import settling_time
 
 config = setup_script(snakemake)
-settings = config["designs"][snakemake.params.design]["nonlinear"]
+settings = config["designs"][snakemake.params.design][getattr(snakemake.params, "section", "nonlinear")]
 robot = manipulator.model(config)
 controller = read_controller(snakemake.input.controller).frozen()
 q0 = np.deg2rad(settings["initial_deg"])

@@ -20,7 +20,7 @@ from . import DesignProblem, design_section, design_weights
 from .manipulator import model
 
 __all__ = ["DESIGNS", "SECTIONS", "problem", "manipulator_mu_plant", "manip_mu_problem", "fixed_q2_closed_loop",
-           "manip_mu_fixed_q2_analysis", "manip_mu_design", "manip_mu_omega"]
+           "manip_mu_fixed_q2_analysis", "manip_mu_design", "manip_mu_omega", "q2_stability"]
 
 #: Design ids built here.
 DESIGNS = ("manip_mu",)
@@ -246,6 +246,28 @@ def manip_mu_fixed_q2_analysis(closed_loop_sys, q2_values, omega, *, worst_case:
             row.update(wc=worst_case_gain(Nq, unc, alpha, omega))
         out.append(row)
     return out
+
+
+def q2_stability(config, controller, step_deg: float):
+    """Nominal stability of the error-feedback loop ``u = K e`` on the linearized manipulator for
+    ``q2 = 0, step, ..., < 360`` degrees.
+
+    The loop is written as the generalized plant ``[r; u] -> [e; e]`` and judged by
+    :func:`~lmicontrol.analysis.verify.closed_loop_stability` (Gramian-balanced controller:
+    the verdict does not depend on the controller's coordinates).  Returns the grid
+    (degrees) and the spectral abscissa at each point.
+    """
+    from ..analysis.verify import closed_loop_stability
+    robot = model(config)
+    grid = np.arange(0.0, 360.0, float(step_deg))
+    I2 = np.eye(2)
+    abscissa = []
+    for q2 in grid:
+        A, B, C, D = control.ssdata(robot.linearize(0.0, np.deg2rad(q2)))
+        Pq = control.ss(A, np.hstack([np.zeros((A.shape[0], 2)), B]), np.vstack([-C, -C]),
+                        np.block([[I2, -D], [I2, -D]]))
+        abscissa.append(closed_loop_stability(Pq, controller, 2, 2)[1])
+    return grid, np.asarray(abscissa)
 
 
 def manip_mu_design(config, *, options=None, omega=None, true_structure: bool = True):

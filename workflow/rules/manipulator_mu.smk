@@ -1,0 +1,183 @@
+# Chapter 5, sections 5.4.2 and 5.5: mu-synthesis of the manipulator by D-K iteration and
+# reduction of the mu controller (lmicontrol.cases.manipulator_mu).
+
+MU_ANALYSIS = config["designs"]["manip_mu"]["analysis"]
+_Q2 = MU_ANALYSIS["q2_sweep"]
+MU_Q2 = [f"{_Q2['start'] + i * _Q2['step']:05.1f}"
+         for i in range(int(round((_Q2["stop"] - _Q2["start"]) / _Q2["step"])) + 1)]
+MU_SECTIONS = ("manipulator/parameters", "designs/manip_mu/method", "designs/manip_mu/weights",
+               "designs/manip_mu/uncertainty_weight", "designs/manip_mu/dk")
+REDUCED_DESIGNS = designs_with_method("reduction")
+
+if "fig5_13" in IMPLEMENTED_FIGURES:
+    SUMMARY_SOURCES.update(
+        manip_mu="results/manip_mu/synthesis.json",
+        manip_mu_worst_case="results/manip_mu/worst_case.json",
+        manip_mu_q2="results/manip_mu/q2_sweep.json",
+        manip_mu_nonlinear="results/manip_mu/nonlinear_metrics.json",
+        manip_mu_r15="results/manip_mu_r15/reduction.json",
+        manip_mu_r10="results/manip_mu_r10/reduction.json",
+    )
+    MANIP_NONLINEAR_FIGURES.update({
+        "fig5_20": ("results/manip_mu/nonlinear_sim.npz", "Nonlinear simulation with the μ controller"),
+        "fig5_28": ("results/manip_mu/nonlinear_sim.npz", "36th-order μ controller"),
+        "fig5_29": ("results/manip_mu_r15/nonlinear_sim.npz", "μ controller reduced to 15 states"),
+        "fig5_30": ("results/manip_mu_r10/nonlinear_sim.npz", "μ controller reduced to 10 states"),
+    })
+
+
+rule manip_mu_design:
+    input:
+        lib=library("manip_mu_design"),
+    output:
+        plant="results/manip_mu/plant.npz",
+        controller="results/manip_mu/controller.npz",
+        mat="results/manip_mu/controller.mat",
+        curves="results/manip_mu/mu_curves.npz",
+        metrics="results/manip_mu/synthesis.json",
+    params:
+        config=config_sections(*MU_SECTIONS),
+    log:
+        "logs/manip_mu/design.log",
+    conda:
+        ENV
+    script:
+        "../scripts/manip_mu_design.py"
+
+
+rule manip_mu_worst_case:
+    input:
+        lib=library("manip_mu_worst_case"),
+        controller="results/manip_mu/controller.npz",
+        metrics="results/manip_mu/synthesis.json",
+    output:
+        data="results/manip_mu/worst_case.npz",
+        metrics="results/manip_mu/worst_case.json",
+    params:
+        config=config_sections(*MU_SECTIONS, "designs/manip_mu/analysis"),
+    log:
+        "logs/manip_mu/worst_case.log",
+    conda:
+        ENV
+    script:
+        "../scripts/manip_mu_worst_case.py"
+
+
+rule manip_mu_q2_point:
+    input:
+        lib=library("manip_mu_q2_point"),
+        controller="results/manip_mu/controller.npz",
+    output:
+        "results/manip_mu/q2/q2_{q2}.json",
+    wildcard_constraints:
+        q2=r"\d{3}\.\d",
+    params:
+        config=config_sections(*MU_SECTIONS),
+    log:
+        "logs/manip_mu/q2/q2_{q2}.log",
+    conda:
+        ENV
+    script:
+        "../scripts/manip_mu_q2_point.py"
+
+
+rule manip_mu_q2_sweep:
+    input:
+        lib=library("manip_mu_q2_sweep"),
+        controller="results/manip_mu/controller.npz",
+        points=expand("results/manip_mu/q2/q2_{q2}.json", q2=MU_Q2),
+    output:
+        "results/manip_mu/q2_sweep.json",
+    params:
+        config=config_sections("manipulator/parameters", "designs/manip_mu/analysis/q2_stability_step"),
+    log:
+        "logs/manip_mu/q2_sweep.log",
+    conda:
+        ENV
+    script:
+        "../scripts/manip_mu_q2_sweep.py"
+
+
+rule manip_mu_reduce:
+    input:
+        lib=library("manip_mu_reduce"),
+        controller=lambda wildcards: f"results/{config['designs'][wildcards.design]['source']}/controller.npz",
+    output:
+        controller="results/{design}/controller.npz",
+        mat="results/{design}/controller.mat",
+        metrics="results/{design}/reduction.json",
+    wildcard_constraints:
+        design=REDUCED_DESIGNS,
+    params:
+        config=config_sections(*MU_SECTIONS, "designs/{design}", "designs/manip_mu/analysis/q2_stability_step"),
+    log:
+        "logs/{design}/reduction.log",
+    conda:
+        ENV
+    script:
+        "../scripts/manip_mu_reduce.py"
+
+
+rule manip_mu_nonlinear:
+    input:
+        lib=library("manip_nonlinear_sim"),
+        controller="results/{design}/controller.npz",
+    output:
+        traces="results/{design}/{section}_sim.npz",
+        metrics="results/{design}/{section}_metrics.json",
+    wildcard_constraints:
+        design="manip_mu|" + REDUCED_DESIGNS,
+        section="nonlinear|comparison",
+    params:
+        design=lambda wildcards: wildcards.design,
+        section=lambda wildcards: wildcards.section,
+        config=config_sections("manipulator/parameters", "designs/{design}/{section}"),
+    log:
+        "logs/{design}/{section}.log",
+    conda:
+        ENV
+    script:
+        "../scripts/manip_nonlinear_sim.py"
+
+
+rule plot_manip_mu:
+    input:
+        lib=library("manip_mu_figures"),
+        curves="results/manip_mu/mu_curves.npz",
+        worst_case="results/manip_mu/worst_case.npz",
+        worst_case_metrics="results/manip_mu/worst_case.json",
+        sweep="results/manip_mu/q2_sweep.json",
+        controller="results/manip_mu/controller.npz",
+    output:
+        pdf="figures/{fig}.pdf",
+        png="figures/{fig}.png",
+    wildcard_constraints:
+        fig=figures_drawn_by("plot_manip_mu"),
+    params:
+        config=config_sections("manipulator/parameters", "designs/manip_mu/weights", "designs/manip_mu/analysis",
+                               "plots"),
+    log:
+        "logs/{fig}.log",
+    conda:
+        ENV
+    script:
+        "../scripts/manip_mu_figures.py"
+
+
+rule plot_fig5_27:
+    input:
+        lib=library("fig5_27"),
+        hinf="results/manip_hinf/nonlinear_sim.npz",
+        mu="results/manip_mu/comparison_sim.npz",
+        lpv="results/manip_lpv/nonlinear.npz",
+    output:
+        pdf="figures/fig5_27.pdf",
+        png="figures/fig5_27.png",
+    params:
+        config=config_sections("plots/dpi"),
+    log:
+        "logs/fig5_27.log",
+    conda:
+        ENV
+    script:
+        "../scripts/fig5_27.py"

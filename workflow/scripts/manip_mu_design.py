@@ -1,0 +1,69 @@
+"""mu-synthesis of the manipulator by D-K iteration (section 5.4.2): plant, verified controller, mu curves.
+
+Writes the plant of Figure 5.12 (with its uncertainty blocks), the best D-K
+controller (Riccati K-steps, every candidate verified: closed loop stable in a
+coordinate-free check, norm by a second method), the mu bounds of the closed
+loop for the thesis structure (every block full complex, as mu-Tools did) and
+for the true structure (delta1 I2, delta2 I2 repeated), and the metrics.
+"""
+import logging
+
+import numpy as np
+
+from lmicontrol.cases.manipulator_mu import manip_mu_design
+from lmicontrol.controllers import LTI
+from lmicontrol.files import write_json, write_npz
+from lmicontrol.io import write_controller, write_statespace
+from lmicontrol.pipeline import setup_script
+
+config = setup_script(snakemake)
+log = logging.getLogger("lmicontrol.manip_mu_design")
+design = manip_mu_design(config)
+dk, info, K = design["dk"], design["info"], design["controller"]
+for row in dk.log():
+    log.info("D-K %s", row)
+log.info("timings %s", design["timings"])
+
+# plant: inputs [w_delta1, w_delta2, w_Delta, r, u], outputs [z_delta1, z_delta2, z_Delta, W1 e, W2 u, e]
+# kinds of the true structure (the synthesis treats every block as full complex, as the thesis did)
+blocks = [{"name": b.name, "kind": ("real_repeated" if b.real else "complex_repeated") if b.kind == "repeated"
+           else "complex_full", "rows": b.n_z, "cols": b.n_w} for b in info["uncertainty_true"]]
+n_unc_w = sum(b["cols"] for b in blocks)
+n_unc_z = sum(b["rows"] for b in blocks)
+P = design["plant"]
+write_statespace(snakemake.output.plant, P, n_w=n_unc_w + info["n_r"], n_u=info["ncon"],
+                 n_z=n_unc_z + info["n_z_perf"], n_y=info["nmeas"], nmeas=info["nmeas"], ncon=info["ncon"],
+                 uncertainty_blocks=blocks, n_delta_w=n_unc_w, n_delta_z=n_unc_z,
+                 uncertainty_weight=config["designs"]["manip_mu"]["uncertainty_weight"])
+write_controller(snakemake.output.controller, LTI(K, metadata={
+    "feedback": "u = K e (positive feedback; e = r - q is the plant's measurement y)",
+    "design": "manip_mu", "n_y": info["nmeas"], "n_u": info["ncon"]}), mat_path=snakemake.output.mat)
+
+curves = {"omega": design["omega"]}
+for key in ("rs_thesis", "rp_thesis", "rs_true", "rp_true"):
+    curves[f"{key}_upper"] = design[key].upper
+    curves[f"{key}_lower"] = design[key].lower
+write_npz(snakemake.output.curves, **curves)
+
+
+def peak(res):
+    return float(res.peak_upper), float(res.peak_frequency), float(res.peak_lower)
+
+
+rs, rp, rs_r, rp_r = (peak(design[k]) for k in ("rs_thesis", "rp_thesis", "rs_true", "rp_true"))
+best = dk.history[dk.best_iteration - 1]
+write_json(snakemake.output.metrics, {
+    "order": int(K.nstates),
+    "gamma": float(best.gamma),
+    "best_iteration": int(dk.best_iteration),
+    "iterations": len(dk.history),
+    "mu_rs_peak": rs[0], "mu_rs_peak_freq": rs[1], "mu_rs_peak_lower": rs[2],
+    "mu_rp_peak": rp[0], "mu_rp_peak_freq": rp[1], "mu_rp_peak_lower": rp[2],
+    "mu_rs_peak_repeated": rs_r[0], "mu_rs_peak_freq_repeated": rs_r[1],
+    "mu_rp_peak_repeated": rp_r[0], "mu_rp_peak_freq_repeated": rp_r[1],
+    # per iteration (no timings: results must be deterministic; they are in the log)
+    "dk_history": [{"iteration": int(r.iteration), "gamma": float(r.gamma), "mu_rp_peak": float(r.mu_peak_upper),
+                    "mu_rp_peak_freq": float(r.mu_peak_frequency), "controller_order": int(r.controller_order),
+                    "kstep_method": r.kstep_method} for r in dk.history],
+    "plant_states": int(P.nstates),
+})
