@@ -132,6 +132,32 @@ def test_hinf_designs_against_thesis(built):
     assert gammas[0] > 4 * sweep["gamma_min"]
 
 
+def test_mu_design_against_thesis(built):
+    """5.4.2: 36-state D-K controller; mu peaks near the thesis's (RP below it); stable for every q2;
+    5.5: reductions within the balanced-truncation bound."""
+    summary = json.loads((built / "results" / "summary.json").read_text())
+    thesis = yaml.safe_load((REPO / "config" / "thesis_values.yaml").read_text())["manip_mu"]
+    mu = summary["manip_mu"]
+    assert mu["order"] == thesis["order"]["value"]
+    assert mu["mu_rp_peak"] < thesis["rp_mu_peak"]["value"]
+    assert mu["mu_rs_peak"] == pytest.approx(thesis["mu_peak"]["value"], rel=0.10)
+    assert mu["mu_rs_peak_lower"] <= mu["mu_rs_peak"] * (1 + 1e-6)
+    assert mu["mu_rp_peak_repeated"] <= mu["mu_rp_peak"] * (1 + 1e-3)     # a subset of the perturbations
+    assert min(r["mu_rp_peak"] for r in mu["dk_history"]) == pytest.approx(mu["mu_rp_peak"], rel=1e-6)
+    assert all(r["kstep_method"] for r in mu["dk_history"])
+    q2 = summary["manip_mu_q2"]
+    assert q2["q2_stable"] is True and all(q2["stable"])
+    assert q2["q2_rs_peak_at"] in (30.0, 210.0)          # the extremes of det H, as in the thesis (30 deg)
+    wc = summary["manip_mu_worst_case"]
+    assert wc["delta_bad_norm"] == pytest.approx(wc["alpha_max"], rel=1e-3)
+    assert wc["wc_gain_lower"] <= wc["wc_gain"] * (1 + 1e-6)
+    for name, order in (("manip_mu_r15", 15), ("manip_mu_r10", 10)):
+        red = summary[name]
+        assert red["order"] == order and red["original_order"] == mu["order"]
+        assert red["reduction_error"] <= red["hsv_bound"] * (1 + 1e-6)
+    assert summary["manip_mu_r15"]["q2_stable"] is True
+
+
 def test_missile_design_against_thesis(built):
     summary = json.loads((built / "results" / "summary.json").read_text())
     thesis = yaml.safe_load((REPO / "config" / "thesis_values.yaml").read_text())
@@ -246,7 +272,7 @@ def test_changing_a_config_section_reruns_exactly_its_readers(built):
 # pipeline's time): analyses, a plant, an H-infinity synthesis with its verification, a linear
 # simulation, plotted figures, all block diagrams, tables, provenance, summary and report.
 RERUN_SUBSET = ["manipulator_determinant", "rtac_linearize_open_loop", "rtac_hinf_plant", "diagram", "table",
-                "environment"]
+                "environment", "manip_mu_reduce"]
 
 
 def test_rerunning_a_subset_gives_identical_bytes(built):
