@@ -11,7 +11,7 @@ REDUCED_DESIGNS = designs_with_method("reduction")
 
 if "fig5_13" in IMPLEMENTED_FIGURES:
     SUMMARY_SOURCES.update(
-        manip_mu="results/manip_mu/synthesis.json",
+        manip_mu="results/manip_mu/summary.json",
         manip_mu_worst_case="results/manip_mu/worst_case.json",
         manip_mu_q2="results/manip_mu/q2_sweep.json",
         manip_mu_nonlinear="results/manip_mu/nonlinear_metrics.json",
@@ -43,6 +43,39 @@ rule manip_mu_design:
         ENV
     script:
         "../scripts/manip_mu_design.py"
+
+
+rule manip_mu_structures:
+    input:
+        lib=library("manip_mu_structures"),
+        controller="results/manip_mu/controller.npz",
+    output:
+        curves="results/manip_mu/mu_structures.npz",
+        certificate="results/manip_mu/mixed_mu_rs.npz",
+        metrics="results/manip_mu/mu_structures.json",
+    params:
+        config=config_sections(*MU_SECTIONS),
+    log:
+        "logs/manip_mu/structures.log",
+    conda:
+        ENV
+    script:
+        "../scripts/manip_mu_structures.py"
+
+
+rule manip_mu_summary:
+    input:
+        lib=library("manip_mu_summary"),
+        design="results/manip_mu/synthesis.json",
+        structures="results/manip_mu/mu_structures.json",
+    output:
+        "results/manip_mu/summary.json",
+    log:
+        "logs/manip_mu/summary.log",
+    conda:
+        ENV
+    script:
+        "../scripts/manip_mu_summary.py"
 
 
 rule manip_mu_worst_case:
@@ -144,6 +177,7 @@ rule plot_manip_mu:
     input:
         lib=library("manip_mu_figures"),
         curves="results/manip_mu/mu_curves.npz",
+        structures="results/manip_mu/mu_structures.npz",
         worst_case="results/manip_mu/worst_case.npz",
         worst_case_metrics="results/manip_mu/worst_case.json",
         sweep="results/manip_mu/q2_sweep.json",
@@ -181,3 +215,22 @@ rule plot_fig5_27:
         ENV
     script:
         "../scripts/fig5_27.py"
+
+
+rule plot_extra_mu_structures:
+    input:
+        lib=library("extra_mu_structures"),
+        complex_curves="results/manip_mu/mu_curves.npz",
+        structures="results/manip_mu/mu_structures.npz",
+        sweep="results/manip_mu/q2_sweep.json",
+    output:
+        pdf="figures/extra_mu_structures.pdf",
+        png="figures/extra_mu_structures.png",
+    params:
+        config=config_sections("plots/dpi"),
+    log:
+        "logs/extra_mu_structures.log",
+    conda:
+        ENV
+    script:
+        "../scripts/extra_mu_structures.py"

@@ -3,8 +3,9 @@
 Writes the plant of Figure 5.12 (with its uncertainty blocks), the best D-K
 controller (Riccati K-steps, every candidate verified: closed loop stable in a
 coordinate-free check, norm by a second method), the mu bounds of the closed
-loop for the thesis structure (every block full complex, as mu-Tools did) and
-for the true structure (delta1 I2, delta2 I2 repeated), and the metrics.
+loop for the thesis structure (every block full complex, as mu-Tools did), and
+the metrics.  The true repeated structure is analysed by its own job
+(``manip_mu_structures.py``).
 """
 import logging
 
@@ -18,7 +19,7 @@ from lmicontrol.pipeline import setup_script
 
 config = setup_script(snakemake)
 log = logging.getLogger("lmicontrol.manip_mu_design")
-design = manip_mu_design(config)
+design = manip_mu_design(config, true_structure=False)
 dk, info, K = design["dk"], design["info"], design["controller"]
 for row in dk.log():
     log.info("D-K %s", row)
@@ -40,7 +41,7 @@ write_controller(snakemake.output.controller, LTI(K, metadata={
     "design": "manip_mu", "n_y": info["nmeas"], "n_u": info["ncon"]}), mat_path=snakemake.output.mat)
 
 curves = {"omega": design["omega"]}
-for key in ("rs_thesis", "rp_thesis", "rs_true", "rp_true"):
+for key in ("rs_thesis", "rp_thesis"):
     curves[f"{key}_upper"] = design[key].upper
     curves[f"{key}_lower"] = design[key].lower
 write_npz(snakemake.output.curves, **curves)
@@ -50,7 +51,7 @@ def peak(res):
     return float(res.peak_upper), float(res.peak_frequency), float(res.peak_lower)
 
 
-rs, rp, rs_r, rp_r = (peak(design[k]) for k in ("rs_thesis", "rp_thesis", "rs_true", "rp_true"))
+rs, rp = (peak(design[k]) for k in ("rs_thesis", "rp_thesis"))
 best = dk.history[dk.best_iteration - 1]
 write_json(snakemake.output.metrics, {
     "order": int(K.nstates),
@@ -59,8 +60,6 @@ write_json(snakemake.output.metrics, {
     "iterations": len(dk.history),
     "mu_rs_peak": rs[0], "mu_rs_peak_freq": rs[1], "mu_rs_peak_lower": rs[2],
     "mu_rp_peak": rp[0], "mu_rp_peak_freq": rp[1], "mu_rp_peak_lower": rp[2],
-    "mu_rs_peak_repeated": rs_r[0], "mu_rs_peak_freq_repeated": rs_r[1],
-    "mu_rp_peak_repeated": rp_r[0], "mu_rp_peak_freq_repeated": rp_r[1],
     # per iteration (no timings: results must be deterministic; they are in the log)
     "dk_history": [{"iteration": int(r.iteration), "gamma": float(r.gamma), "mu_rp_peak": float(r.mu_peak_upper),
                     "mu_rp_peak_freq": float(r.mu_peak_frequency), "controller_order": int(r.controller_order),

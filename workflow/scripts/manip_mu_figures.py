@@ -24,12 +24,14 @@ dpi = config["plots"]["dpi"]
 
 if fig_name in ("fig5_13", "fig5_14"):
     kind = "rs" if fig_name == "fig5_13" else "rp"
-    with np.load(inputs.curves) as c:
-        w, up, lo, up_r = c["omega"], c[f"{kind}_thesis_upper"], c[f"{kind}_thesis_lower"], c[f"{kind}_true_upper"]
+    with np.load(inputs.curves) as c, np.load(inputs.structures) as st:
+        w, up, lo = c["omega"], c[f"{kind}_thesis_upper"], c[f"{kind}_thesis_lower"]
+        up_r, up_m = st[f"{kind}_repeated_upper"], st[f"{kind}_real_upper"]
     fig, ax = new_figure()
     ax.semilogx(w, up, "C0-", label="upper bound")
     ax.semilogx(w, lo, "C1--", label="lower bound")
-    ax.semilogx(w, up_r, "C2:", label="upper bound, δ₁ I₂, δ₂ I₂ repeated")
+    ax.semilogx(w, up_r, "C2:", label="upper bound, δ₁ I₂, δ₂ I₂ repeated (complex)")
+    ax.semilogx(w, up_m, "C3-.", linewidth=1.0, label="upper bound, δ₁ I₂, δ₂ I₂ real (mixed μ)")
     ax.axhline(1.0, color="k", linewidth=0.8)
     k = int(np.argmax(up))
     ax.plot(w[k], up[k], "C0o")
