@@ -35,8 +35,9 @@ if fig_name in ("fig5_13", "fig5_14"):
     ax.axhline(1.0, color="k", linewidth=0.8)
     k = int(np.argmax(up))
     ax.plot(w[k], up[k], "C0o")
+    right = w[k] > np.sqrt(w[0] * w[-1])
     ax.annotate(f"μ = {up[k]:.3f} at {w[k]:.3g} rad/s", (w[k], up[k]), textcoords="offset points",
-                xytext=(8, 6))
+                xytext=(-8 if right else 8, -16), ha="right" if right else "left")
     ax.set_xlabel("Frequency (rad/s)")
     ax.set_ylabel("μ")
     ax.set_title("Robust stability μ" if kind == "rs" else "Robust performance μ")
