@@ -91,7 +91,7 @@ import cvxpy as cp
 from ..errors import ConfigError, SolverError, VerificationError
 from ..lmi import SolverPolicy, solve_sdp
 from .mu import (BlockStructure, check_system, frequency_response_matrices, hermitian_basis, mu_lower_bound,
-                 mu_upper_bound, realify)
+                 mu_upper_bound, realify, robust_stability_channels)
 
 __all__ = [
     "MixedMuOptions", "MixedMuBounds", "mixed_mu_bounds", "mixed_mu_upper_bound", "mixed_mu_lower_bound",
@@ -1498,10 +1498,7 @@ def mixed_robust_stability_performance(N, omega, uncertainty: BlockStructure, n_
     (MixedMuFrequencyResponse, MixedMuFrequencyResponse)
         Robust stability, robust performance.
     """
-    N = control.ss(N)
-    rp_blocks = uncertainty.with_performance_block(n_perf_w, n_perf_z)
-    check_system(N, rp_blocks, "N")
-    N11 = control.ss(N.A, N.B[:, :uncertainty.n_w], N.C[:uncertainty.n_z], N.D[:uncertainty.n_z, :uncertainty.n_w])
+    N, N11, rp_blocks = robust_stability_channels(N, uncertainty, n_perf_w, n_perf_z)
     rs = mixed_mu_frequency_response(N11, omega, uncertainty, options=options)
     rp = mixed_mu_frequency_response(N, omega, rp_blocks, options=options)
     return rs, rp

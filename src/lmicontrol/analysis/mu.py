@@ -93,7 +93,7 @@ __all__ = [
     "MuFrequencyResponse", "mu_frequency_response", "robust_stability_performance",
     "frequency_response_matrices", "scaled_matrix", "upper_lft_frequency", "upper_lft_system",
     "WorstCaseGain", "worst_case_gain", "destabilizing_perturbation", "rational_perturbation",
-    "hermitian_basis", "realify", "check_system",
+    "hermitian_basis", "realify", "check_system", "robust_stability_channels",
 ]
 
 
@@ -994,13 +994,20 @@ def robust_stability_performance(N, omega, uncertainty: BlockStructure, n_perf_w
     (MuFrequencyResponse, MuFrequencyResponse)
         Robust stability, robust performance.
     """
+    N, N11, rp_blocks = robust_stability_channels(N, uncertainty, n_perf_w, n_perf_z)
+    rs = mu_frequency_response(N11, omega, uncertainty, **mu_options)
+    rp = mu_frequency_response(N, omega, rp_blocks, **mu_options)
+    return rs, rp
+
+
+def robust_stability_channels(N, uncertainty: BlockStructure, n_perf_w: int, n_perf_z: int):
+    """``(N, N11, rp_blocks)``: the checked closed loop, its uncertainty channels ``z_Delta <- w_Delta``
+    (robust stability) and the structure with the full performance block (robust performance)."""
     N = control.ss(N)
     rp_blocks = uncertainty.with_performance_block(n_perf_w, n_perf_z)
     check_system(N, rp_blocks)
     N11 = control.ss(N.A, N.B[:, :uncertainty.n_w], N.C[:uncertainty.n_z], N.D[:uncertainty.n_z, :uncertainty.n_w])
-    rs = mu_frequency_response(N11, omega, uncertainty, **mu_options)
-    rp = mu_frequency_response(N, omega, rp_blocks, **mu_options)
-    return rs, rp
+    return N, N11, rp_blocks
 
 
 # ===================================================================================== LFTs
