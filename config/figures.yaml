@@ -9,49 +9,49 @@ figures:
   fig5_1: {number: '5.1', kind: diagram, status: implemented, rule: diagram, options: {delta_e_deg: manipulator/parameters/delta_e_deg}, caption: 'Two-link manipulator'}
   fig5_2: {number: '5.2', kind: diagram, status: implemented, rule: diagram, options: {q2_deg: designs/manip_hinf/q2_deg}, caption: 'Perturbed System with associated weighting functions'}
   fig5_3: {number: '5.3', kind: diagram, status: implemented, rule: diagram, caption: 'LFT Description of the System'}
-  fig5_4: {number: '5.4', kind: computed, status: implemented, rule: plot_manip_hinf_frequency, caption: 'Sensitivity S and W_1^{-1}'}
-  fig5_5: {number: '5.5', kind: computed, status: implemented, rule: plot_manip_hinf_frequency, caption: 'Complementary sensitivity T and W_3^{-1}'}
+  fig5_4: {number: '5.4', kind: computed, status: implemented, rule: plot_manip_hinf_frequency, caption: 'Sensitivity S and W₁⁻¹'}
+  fig5_5: {number: '5.5', kind: computed, status: implemented, rule: plot_manip_hinf_frequency, caption: 'Complementary sensitivity T and W₃⁻¹'}
   fig5_6: {number: '5.6', kind: computed, status: implemented, rule: plot_manip_hinf_frequency, caption: 'Singular value plot of the controller K'}
-  fig5_7: {number: '5.7', kind: computed, status: implemented, rule: plot_manip_hinf_steps, caption: 'Step response and control signal of Linear system to a small signal at the point of design $q_2 = 180$ deg with \mathcal{H}_∞ Controller'}
-  fig5_8: {number: '5.8', kind: computed, status: implemented, rule: plot_manip_hinf_steps, caption: 'Small-signal step response and control signal for different q_2 using the same controller'}
-  fig5_9: {number: '5.9', kind: computed, status: implemented, rule: plot_manip_hinf_frequency, caption: 'Sensitivity function S for different q_2 using the same controller'}
-  fig5_10: {number: '5.10', kind: computed, status: implemented, rule: plot_manip_hinf_frequency, caption: 'Complementary Sensitivity T for different q_2 using the same controller'}
-  fig5_11: {number: '5.11', kind: computed, status: implemented, rule: plot_manip_nonlinear, caption: 'Nonlinear simulation with \mathcal{H}_∞ Controller'}
-  fig5_12: {number: '5.12', kind: diagram, status: implemented, rule: diagram, caption: 'Perturbed System with Multiplicative Uncertainty used for μ -Synthesis'}
+  fig5_7: {number: '5.7', kind: computed, status: implemented, rule: plot_manip_hinf_steps, caption: 'Step response and control signal of Linear system to a small signal at the point of design q₂ = 180° with H∞ Controller'}
+  fig5_8: {number: '5.8', kind: computed, status: implemented, rule: plot_manip_hinf_steps, caption: 'Small-signal step response and control signal for different q₂ using the same controller'}
+  fig5_9: {number: '5.9', kind: computed, status: implemented, rule: plot_manip_hinf_frequency, caption: 'Sensitivity function S for different q₂ using the same controller'}
+  fig5_10: {number: '5.10', kind: computed, status: implemented, rule: plot_manip_hinf_frequency, caption: 'Complementary Sensitivity T for different q₂ using the same controller'}
+  fig5_11: {number: '5.11', kind: computed, status: implemented, rule: plot_manip_nonlinear, caption: 'Nonlinear simulation with H∞ Controller'}
+  fig5_12: {number: '5.12', kind: diagram, status: implemented, rule: diagram, caption: 'Perturbed System with Multiplicative Uncertainty used for μ-Synthesis'}
   fig5_13: {number: '5.13', kind: computed, status: planned, caption: 'Robust Stability μ plot'}
   fig5_14: {number: '5.14', kind: computed, status: planned, caption: 'Robust Performance μ plot'}
   fig5_15: {number: '5.15', kind: computed, status: planned, caption: 'Worst-Case Performance Degradation'}
   fig5_16: {number: '5.16', kind: computed, status: planned, caption: 'Step response and control signal for worst-case perturbation'}
-  fig5_17: {number: '5.17', kind: computed, status: planned, caption: 'Actual Worst-Case Performance Bound at Different q_2'}
+  fig5_17: {number: '5.17', kind: computed, status: planned, caption: 'Actual Worst-Case Performance Bound at Different q₂'}
   fig5_18: {number: '5.18', kind: computed, status: planned, caption: 'Actual Worst-Case Stability Bound'}
-  fig5_19: {number: '5.19', kind: computed, status: planned, caption: 'Sensitivity S and Weighting function W_1^{-1}'}
-  fig5_20: {number: '5.20', kind: computed, status: planned, caption: 'Nonlinear simulation of μ -controller when commanded to move from (30,60) to (45,30)'}
+  fig5_19: {number: '5.19', kind: computed, status: planned, caption: 'Sensitivity S and Weighting function W₁⁻¹'}
+  fig5_20: {number: '5.20', kind: computed, status: planned, caption: 'Nonlinear simulation of μ-controller when commanded to move from (30,60) to (45,30)'}
   fig5_21: {number: '5.21', kind: diagram, status: implemented, rule: diagram, options: {time_constant: manipulator/lpv/prefilter_time_constant}, caption: 'Pre-filtering of control signal'}
   fig5_22: {number: '5.22', kind: diagram, status: implemented, rule: diagram, options: {time_constant: manipulator/lpv/prefilter_time_constant}, caption: 'Control structure for gain-scheduled controller design'}
   fig5_23: {number: '5.23', kind: diagram, status: implemented, rule: diagram, options: {time_constant: manipulator/lpv/prefilter_time_constant, parameter_bounds: manipulator/lpv/parameter_bounds}, caption: 'Augmented plant interconnection'}
   fig5_24: {number: '5.24', kind: computed, status: implemented, rule: plot_fig5_24, caption: 'Variation of parameters used for simulation'}
   fig5_25: {number: '5.25', kind: computed, status: implemented, rule: plot_manip_lpv, caption: 'Step Response of the system with the gain-scheduled controller to a small signal of (0.01,0.01)'}
   fig5_26: {number: '5.26', kind: computed, status: implemented, rule: plot_manip_lpv, caption: 'Nonlinear simulation with gain-scheduled controller'}
-  fig5_27: {number: '5.27', kind: computed, status: planned, caption: 'Comparison of different controllers : \mathcal{H}_∞ (dashed), Robust (dotted), LPV (solid)'}
-  fig5_28: {number: '5.28', kind: computed, status: planned, caption: 'Response of nonlinear system with 36 th order controller'}
-  fig5_29: {number: '5.29', kind: computed, status: planned, caption: 'Response of nonlinear system with 15 th order controller'}
-  fig5_30: {number: '5.30', kind: computed, status: planned, caption: 'Response of nonlinear system with 10 th order controller'}
+  fig5_27: {number: '5.27', kind: computed, status: planned, caption: 'Comparison of different controllers: H∞ (dashed), Robust (dotted), LPV (solid)'}
+  fig5_28: {number: '5.28', kind: computed, status: planned, caption: 'Response of nonlinear system with 36th order controller'}
+  fig5_29: {number: '5.29', kind: computed, status: planned, caption: 'Response of nonlinear system with 15th order controller'}
+  fig5_30: {number: '5.30', kind: computed, status: planned, caption: 'Response of nonlinear system with 10th order controller'}
   fig6_1: {number: '6.1', kind: diagram, status: implemented, rule: diagram, caption: 'Rotational Actuator to control a translational oscillator'}
-  fig6_2: {number: '6.2', kind: computed, status: implemented, rule: plot_fig6_2, caption: 'σ -plot of the mapping $d \rightarrow [\theta \ z]^T$'}
-  fig6_3: {number: '6.3', kind: diagram, status: implemented, rule: diagram, options: {theta_deg: designs/rtac_hinf/theta_deg}, caption: 'System Interconnection for \mathcal{H}_∞ Design'}
+  fig6_2: {number: '6.2', kind: computed, status: implemented, rule: plot_fig6_2, caption: 'σ-plot of the mapping d → [θ z]ᵀ'}
+  fig6_3: {number: '6.3', kind: diagram, status: implemented, rule: diagram, options: {theta_deg: designs/rtac_hinf/theta_deg}, caption: 'System Interconnection for H∞ Design'}
   fig6_4: {number: '6.4', kind: diagram, status: implemented, rule: diagram, caption: 'LFT Description for Augmented Plant'}
-  fig6_5: {number: '6.5', kind: computed, status: implemented, rule: plot_fig6_5, caption: 'Sensitivity S and W_3^{-1}'}
+  fig6_5: {number: '6.5', kind: computed, status: implemented, rule: plot_fig6_5, caption: 'Sensitivity S and W₃⁻¹'}
   fig6_6: {number: '6.6', kind: computed, status: implemented, rule: plot_fig6_6, caption: 'Impulse Response of the Closed-Loop System'}
   fig6_7: {number: '6.7', kind: computed, status: implemented, rule: plot_fig6_7, caption: 'Plot of γ v/s θ'}
   fig6_8: {number: '6.8', kind: diagram, status: implemented, rule: diagram, options: {noise: designs/rtac_gs/noise}, caption: 'Gain-Scheduled Control of RTAC'}
   fig6_9: {number: '6.9', kind: diagram, status: implemented, rule: diagram, options: {parameter_bounds: rtac/gs_parameter_bounds, noise: designs/rtac_gs/noise}, caption: 'LFT Block diagram of the Augmented Plant'}
-  fig6_10: {number: '6.10', kind: computed, status: implemented, rule: plot_fig6_10, caption: 'Open-loop mapping, closed-loop mapping and W_3^{-1}'}
-  fig6_11: {number: '6.11', kind: computed, status: implemented, rule: plot_rtac_gs_response, caption: 'Nonlinear simulation to a disturbance $d = \sin 2\pi t$'}
-  fig6_12: {number: '6.12', kind: computed, status: implemented, rule: plot_rtac_gs_response, caption: 'Nonlinear simulation to a disturbance $d = \sin 12t$'}
-  fig6_13: {number: '6.13', kind: computed, status: implemented, rule: plot_rtac_gs_parameter, caption: 'Variation of parameter p_2 to a disturbance $d = \sin 12t$'}
+  fig6_10: {number: '6.10', kind: computed, status: implemented, rule: plot_fig6_10, caption: 'Open-loop mapping, closed-loop mapping and W₃⁻¹'}
+  fig6_11: {number: '6.11', kind: computed, status: implemented, rule: plot_rtac_gs_response, caption: 'Nonlinear simulation to a disturbance d = sin 2πt'}
+  fig6_12: {number: '6.12', kind: computed, status: implemented, rule: plot_rtac_gs_response, caption: 'Nonlinear simulation to a disturbance d = sin 12t'}
+  fig6_13: {number: '6.13', kind: computed, status: implemented, rule: plot_rtac_gs_parameter, caption: 'Variation of parameter p₂ to a disturbance d = sin 12t'}
   fig6_14: {number: '6.14', kind: computed, status: implemented, rule: plot_rtac_gs_response, caption: 'Nonlinear simulation to an impulse disturbance'}
-  fig6_15: {number: '6.15', kind: computed, status: implemented, rule: plot_rtac_gs_parameter, caption: 'Variation of parameter p_2 to an impulse disturbance'}
+  fig6_15: {number: '6.15', kind: computed, status: implemented, rule: plot_rtac_gs_parameter, caption: 'Variation of parameter p₂ to an impulse disturbance'}
   fig7_1: {number: '7.1', kind: diagram, status: implemented, rule: diagram, options: {parameter_bounds: missile/parameter_bounds}, caption: 'Missile Control Autopilot'}
   fig7_2: {number: '7.2', kind: computed, status: implemented, rule: plot_fig7_2, caption: 'Parameter trajectories 1 (solid), 2 (dashed)'}
   fig7_3: {number: '7.3', kind: computed, status: implemented, rule: plot_fig7_3, caption: 'Nonlinear simulation of missile over trajectories 1 (solid), 2 (dashed)'}
-  figB_1: {number: 'B.1', kind: computed, status: implemented, rule: plot_figB_1, caption: 'Variation of Determinant with angle q_2'}
+  figB_1: {number: 'B.1', kind: computed, status: implemented, rule: plot_figB_1, caption: 'Variation of Determinant with angle q₂'}

@@ -6,16 +6,17 @@
 # kind (value: compare; upper_bound: the thesis states "within" / "less than";
 # lower_bound: "more than"), unit, and summary: the dotted path of the
 # reproduced number in results/summary.json (omitted while the design is not
-# built).  note: a pointer to docs/assumptions.md where they differ.
+# built).  assumption: the docs/assumptions.md item(s) that explain a difference (a number or a
+# list; the report's "explained by" column); note: a short explanation.
 figB_1:
   det_min: {value: 0.859, section: "Appendix B, Figure B.1 (minimum of det H for Table 5.1)",
             quantity: "min det H(q2)", kind: value, summary: figB_1.det_min}
 fig6_2:
   resonance_rad_s: {value: 12.0, section: "6.4: 'resonant frequency ... approximately 12 rad/sec from Figure 6.2'",
-                    quantity: "RTAC open-loop resonance", unit: rad/s, kind: value, summary: fig6_2.resonance_rad_s,
+                    quantity: "RTAC open-loop resonance", unit: rad/s, kind: value, summary: fig6_2.resonance_rad_s, assumption: 4,
                     note: "the thesis reads it off a plot; sqrt(k/(M+m)) = 11.31"}
 manip_hinf:
-  gamma: {value: 0.9877, section: "5.4.1", quantity: "manipulator H∞ γ", kind: value, summary: manip_hinf.gamma,
+  gamma: {value: 0.9877, section: "5.4.1", quantity: "manipulator H∞ γ", kind: value, summary: manip_hinf.gamma, assumption: 24,
           note: "assumptions 24: the LMI infimum is not attained"}
   order: {value: 10, section: "5.4.1", quantity: "manipulator H∞ controller order", kind: value,
           summary: manip_hinf.order}
@@ -29,25 +30,25 @@ manip_mu:
                kind: value}
 manip_lpv:
   gamma: {value: 1.87, section: "5.4.3 (polytopic, 8 vertices, 12 states)", quantity: "manipulator polytopic γ",
-          kind: value, summary: manip_lpv.gamma, note: "assumptions 35: the E(p) vertex cover"}
+          kind: value, summary: manip_lpv.gamma, assumption: [33, 35], note: "assumptions 35: the E(p) vertex cover"}
   order: {value: 12, section: "5.4.3 ('8 vertex systems, each system having 12 states')",
-          quantity: "manipulator polytopic controller order", kind: value, summary: manip_lpv.order,
+          quantity: "manipulator polytopic controller order", kind: value, summary: manip_lpv.order, assumption: 35,
           note: "rank(I - RS) = 10 at our γ"}
 rtac_hinf:
   gamma: {value: 0.735, section: "6.3", quantity: "RTAC H∞ γ", kind: value, summary: rtac_hinf.gamma}
   settling_time_s: {value: 2.0, section: "6.3, Figure 6.6", quantity: "RTAC impulse settling time", unit: s,
                     kind: upper_bound, summary: rtac_hinf_impulse.settling_time_s}
 rtac_gs:
-  gamma: {value: 2.9, section: "6.4.1", quantity: "RTAC LFT gain-scheduled γ", kind: value, summary: rtac_gs.gamma,
+  gamma: {value: 2.9, section: "6.4.1", quantity: "RTAC LFT gain-scheduled γ", kind: value, summary: rtac_gs.gamma, assumption: 23,
           note: "assumptions 23: provably out of reach of these LMIs (γ > 4.03 needed)"}
   order: {value: 6, section: "6.4.1", quantity: "RTAC LFT controller order", kind: value, summary: rtac_gs.order}
   sin_2pi_theta_deg: {value: 15.0, section: "6.4.1, Figure 6.11", quantity: "RTAC θ peak, d = sin 2πt", unit: deg,
                       kind: upper_bound, summary: rtac_gs_simulations.sin_2pi.peak_theta_deg}
   sin_12_theta_deg: {value: 35.0, section: "6.4.1, Figure 6.12", quantity: "RTAC θ peak, d = sin 12t", unit: deg,
-                     kind: upper_bound, summary: rtac_gs_simulations.sin_12.peak_theta_deg,
+                     kind: upper_bound, summary: rtac_gs_simulations.sin_12.peak_theta_deg, assumption: 23,
                      note: "assumptions 23 (γ 6.68 instead of 2.9)"}
 missile_gs:
-  gamma: {value: 0.33, section: "7.3.1", quantity: "missile LFT γ", kind: value, summary: missile_gs.gamma,
+  gamma: {value: 0.33, section: "7.3.1", quantity: "missile LFT γ", kind: value, summary: missile_gs.gamma, assumption: 25,
           note: "assumptions 25"}
   order: {value: 6, section: "7.3.1", quantity: "missile controller order", kind: value, summary: missile_gs.order}
   settling_time_s: {value: 0.5, section: "7.3.2 (specification, trajectory 1)", quantity: "missile settling time, trajectory 1 (5 % band)",

@@ -13,6 +13,8 @@ rule manipulator_determinant:
         config=config_sections("manipulator/parameters", "manipulator/determinant_plot"),
     log:
         "logs/manipulator/determinant.log",
+    benchmark:
+        "logs/benchmarks/manipulator/determinant.tsv",
     conda:
         ENV
     script:
@@ -25,11 +27,13 @@ rule plot_figB_1:
         samples="results/manipulator/determinant.npz",
     output:
         pdf="figures/figB_1.pdf",
-        png="figures/figB_1.png",
+        png=figure_report("figures/figB_1.png"),
     params:
         config=config_sections("plots/dpi"),
     log:
         "logs/figB_1.log",
+    benchmark:
+        "logs/benchmarks/figB_1.tsv",
     conda:
         ENV
     script:

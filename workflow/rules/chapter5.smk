@@ -26,6 +26,8 @@ rule manip_hinf_plant:
         config=config_sections(*manipulator.SECTIONS["manip_hinf"]),
     log:
         "logs/manip_hinf/plant.log",
+    benchmark:
+        "logs/benchmarks/manip_hinf/plant.tsv",
     conda:
         ENV
     script:
@@ -43,6 +45,8 @@ rule manip_hinf_linear_analysis:
         config=config_sections("manipulator/parameters", "designs/manip_hinf/q2_deg", "designs/manip_hinf/analysis"),
     log:
         "logs/manip_hinf/linear_analysis.log",
+    benchmark:
+        "logs/benchmarks/manip_hinf/linear_analysis.tsv",
     conda:
         ENV
     script:
@@ -61,6 +65,8 @@ rule manip_hinf_nonlinear:
         config=config_sections("manipulator/parameters", "designs/manip_hinf/nonlinear"),
     log:
         "logs/manip_hinf/nonlinear.log",
+    benchmark:
+        "logs/benchmarks/manip_hinf/nonlinear.tsv",
     conda:
         ENV
     script:
@@ -74,7 +80,7 @@ rule plot_manip_hinf_frequency:
         controller="results/manip_hinf/controller.npz",
     output:
         "figures/{fig}.pdf",
-        "figures/{fig}.png",
+        figure_report("figures/{fig}.png"),
     wildcard_constraints:
         fig=figures_drawn_by("plot_manip_hinf_frequency"),
     params:
@@ -82,6 +88,8 @@ rule plot_manip_hinf_frequency:
                                "designs/manip_hinf/analysis", "plots"),
     log:
         "logs/{fig}.log",
+    benchmark:
+        "logs/benchmarks/{fig}.tsv",
     conda:
         ENV
     script:
@@ -94,13 +102,15 @@ rule plot_manip_hinf_steps:
         traces="results/manip_hinf/linear_steps.npz",
     output:
         "figures/{fig}.pdf",
-        "figures/{fig}.png",
+        figure_report("figures/{fig}.png"),
     wildcard_constraints:
         fig=figures_drawn_by("plot_manip_hinf_steps"),
     params:
         config=config_sections("plots/dpi"),
     log:
         "logs/{fig}.log",
+    benchmark:
+        "logs/benchmarks/{fig}.tsv",
     conda:
         ENV
     script:
@@ -109,7 +119,7 @@ rule plot_manip_hinf_steps:
 
 # Nonlinear simulations of the manipulator with an LTI controller: traces and title per figure.
 MANIP_NONLINEAR_FIGURES = {
-    "fig5_11": ("results/manip_hinf/nonlinear_sim.npz", "Nonlinear simulation with the H-infinity controller"),
+    "fig5_11": ("results/manip_hinf/nonlinear_sim.npz", r"Nonlinear simulation with the H$_\infty$ controller"),
 }
 
 
@@ -119,7 +129,7 @@ rule plot_manip_nonlinear:
         traces=lambda wildcards: MANIP_NONLINEAR_FIGURES[wildcards.fig][0],
     output:
         pdf="figures/{fig}.pdf",
-        png="figures/{fig}.png",
+        png=figure_report("figures/{fig}.png"),
     wildcard_constraints:
         fig=figures_drawn_by("plot_manip_nonlinear"),
     params:
@@ -127,6 +137,8 @@ rule plot_manip_nonlinear:
         title=lambda wildcards: MANIP_NONLINEAR_FIGURES[wildcards.fig][1],
     log:
         "logs/{fig}.log",
+    benchmark:
+        "logs/benchmarks/{fig}.tsv",
     conda:
         ENV
     script:
@@ -153,6 +165,8 @@ rule manip_lpv_plant:
         config=config_sections(*manipulator.SECTIONS["manip_lpv"]),
     log:
         "logs/manip_lpv/plant.log",
+    benchmark:
+        "logs/benchmarks/manip_lpv/plant.tsv",
     conda:
         ENV
     script:
@@ -173,6 +187,8 @@ rule manip_lpv_simulation:
                                "manipulator/lpv/spiral", "designs/manip_lpv/{run}"),
     log:
         "logs/manip_lpv/{run}.log",
+    benchmark:
+        "logs/benchmarks/manip_lpv/{run}.tsv",
     conda:
         ENV
     script:
@@ -184,11 +200,13 @@ rule plot_fig5_24:
         lib=library("fig5_24"),
     output:
         pdf="figures/fig5_24.pdf",
-        png="figures/fig5_24.png",
+        png=figure_report("figures/fig5_24.png"),
     params:
         config=config_sections("manipulator/lpv/spiral", "manipulator/lpv/parameter_bounds", "plots/dpi"),
     log:
         "logs/fig5_24.log",
+    benchmark:
+        "logs/benchmarks/fig5_24.tsv",
     conda:
         ENV
     script:
@@ -210,7 +228,7 @@ rule plot_manip_lpv:
         traces=lambda wildcards: MANIP_LPV_FIGURES[wildcards.fig][0],
     output:
         pdf="figures/{fig}.pdf",
-        png="figures/{fig}.png",
+        png=figure_report("figures/{fig}.png"),
     wildcard_constraints:
         fig=figures_drawn_by("plot_manip_lpv"),
     params:
@@ -219,6 +237,8 @@ rule plot_manip_lpv:
         log_time=False,
     log:
         "logs/{fig}.log",
+    benchmark:
+        "logs/benchmarks/{fig}.tsv",
     conda:
         ENV
     script:

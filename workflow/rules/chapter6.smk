@@ -14,6 +14,8 @@ rule rtac_linearize_open_loop:
         config=config_sections("rtac/parameters", "rtac/open_loop_sigma/theta_deg"),
     log:
         "logs/rtac_linearize_open_loop.log",
+    benchmark:
+        "logs/benchmarks/rtac_linearize_open_loop.tsv",
     conda:
         ENV
     script:
@@ -31,6 +33,8 @@ rule rtac_open_loop_analysis:
         config=config_sections("rtac/parameters", "rtac/open_loop_sigma/omega_range", "plots/frequency_points"),
     log:
         "logs/rtac/open_loop_analysis.log",
+    benchmark:
+        "logs/benchmarks/rtac/open_loop_analysis.tsv",
     conda:
         ENV
     script:
@@ -43,11 +47,13 @@ rule plot_fig6_2:
         sigma="results/rtac/open_loop_sigma.npz",
     output:
         pdf="figures/fig6_2.pdf",
-        png="figures/fig6_2.png",
+        png=figure_report("figures/fig6_2.png"),
     params:
         config=config_sections("plots/dpi"),
     log:
         "logs/fig6_2.log",
+    benchmark:
+        "logs/benchmarks/fig6_2.tsv",
     conda:
         ENV
     script:
@@ -80,6 +86,8 @@ rule rtac_hinf_plant:
         config=config_sections(*rtac.SECTIONS["rtac_hinf"]),
     log:
         "logs/rtac_hinf/plant.log",
+    benchmark:
+        "logs/benchmarks/rtac_hinf/plant.tsv",
     conda:
         ENV
     script:
@@ -98,6 +106,8 @@ rule rtac_hinf_impulse:
         config=config_sections("designs/rtac_hinf/analysis"),
     log:
         "logs/rtac_hinf/impulse.log",
+    benchmark:
+        "logs/benchmarks/rtac_hinf/impulse.tsv",
     conda:
         ENV
     script:
@@ -117,6 +127,8 @@ rule rtac_hinf_gamma_point:
                                "designs/rtac_hinf/synthesis"),
     log:
         "logs/rtac_hinf/gamma_sweep/theta_{theta}.log",
+    benchmark:
+        "logs/benchmarks/rtac_hinf/gamma_sweep/theta_{theta}.tsv",
     conda:
         ENV
     script:
@@ -132,6 +144,8 @@ rule rtac_hinf_gamma_sweep:
         "results/rtac_hinf/gamma_sweep.json",
     log:
         "logs/rtac_hinf/gamma_sweep.log",
+    benchmark:
+        "logs/benchmarks/rtac_hinf/gamma_sweep.tsv",
     conda:
         ENV
     script:
@@ -145,11 +159,13 @@ rule plot_fig6_5:
         controller="results/rtac_hinf/controller.npz",
     output:
         pdf="figures/fig6_5.pdf",
-        png="figures/fig6_5.png",
+        png=figure_report("figures/fig6_5.png"),
     params:
         config=config_sections("designs/rtac_hinf/weights", "designs/rtac_hinf/analysis", "plots"),
     log:
         "logs/fig6_5.log",
+    benchmark:
+        "logs/benchmarks/fig6_5.tsv",
     conda:
         ENV
     script:
@@ -162,11 +178,13 @@ rule plot_fig6_6:
         traces="results/rtac_hinf/impulse.npz",
     output:
         pdf="figures/fig6_6.pdf",
-        png="figures/fig6_6.png",
+        png=figure_report("figures/fig6_6.png"),
     params:
         config=config_sections("plots/dpi"),
     log:
         "logs/fig6_6.log",
+    benchmark:
+        "logs/benchmarks/fig6_6.tsv",
     conda:
         ENV
     script:
@@ -180,11 +198,13 @@ rule plot_fig6_7:
         design="results/rtac_hinf/synthesis.json",
     output:
         pdf="figures/fig6_7.pdf",
-        png="figures/fig6_7.png",
+        png=figure_report("figures/fig6_7.png"),
     params:
         config=config_sections("designs/rtac_hinf/theta_deg", "plots/dpi"),
     log:
         "logs/fig6_7.log",
+    benchmark:
+        "logs/benchmarks/fig6_7.tsv",
     conda:
         ENV
     script:
@@ -211,6 +231,8 @@ rule rtac_gs_plant:
         config=config_sections(*rtac.SECTIONS["rtac_gs"]),
     log:
         "logs/rtac_gs/plant.log",
+    benchmark:
+        "logs/benchmarks/rtac_gs/plant.tsv",
     conda:
         ENV
     script:
@@ -230,6 +252,8 @@ rule rtac_gs_simulation:
         config=config_sections("rtac/parameters", "designs/rtac_gs/simulations/{run}", "designs/rtac_gs/integration"),
     log:
         "logs/rtac_gs/simulation_{run}.log",
+    benchmark:
+        "logs/benchmarks/rtac_gs/simulation_{run}.tsv",
     conda:
         ENV
     script:
@@ -246,6 +270,8 @@ rule rtac_gs_simulation_metrics:
         runs=RTAC_GS_RUNS,
     log:
         "logs/rtac_gs/simulation_metrics.log",
+    benchmark:
+        "logs/benchmarks/rtac_gs/simulation_metrics.tsv",
     conda:
         ENV
     script:
@@ -258,12 +284,14 @@ rule plot_fig6_10:
         controller="results/rtac_gs/controller.npz",
     output:
         pdf="figures/fig6_10.pdf",
-        png="figures/fig6_10.png",
+        png=figure_report("figures/fig6_10.png"),
     params:
         config=config_sections("rtac/parameters", "designs/rtac_gs/weights", "designs/rtac_gs/frozen_theta_deg",
                                "designs/rtac_gs/omega_range", "plots"),
     log:
         "logs/fig6_10.log",
+    benchmark:
+        "logs/benchmarks/fig6_10.tsv",
     conda:
         ENV
     script:
@@ -281,13 +309,15 @@ rule plot_rtac_gs_response:
         traces=lambda wildcards: f"results/rtac_gs/simulation_{RTAC_GS_RESPONSE_RUNS[wildcards.fig]}.npz",
     output:
         "figures/{fig}.pdf",
-        "figures/{fig}.png",
+        figure_report("figures/{fig}.png"),
     wildcard_constraints:
         fig=figures_drawn_by("plot_rtac_gs_response"),
     params:
         config=config_sections("plots/dpi"),
     log:
         "logs/{fig}.log",
+    benchmark:
+        "logs/benchmarks/{fig}.tsv",
     conda:
         ENV
     script:
@@ -300,13 +330,15 @@ rule plot_rtac_gs_parameter:
         traces=lambda wildcards: f"results/rtac_gs/simulation_{RTAC_GS_RESPONSE_RUNS[wildcards.fig]}.npz",
     output:
         "figures/{fig}.pdf",
-        "figures/{fig}.png",
+        figure_report("figures/{fig}.png"),
     wildcard_constraints:
         fig=figures_drawn_by("plot_rtac_gs_parameter"),
     params:
         config=config_sections("plots/dpi"),
     log:
         "logs/{fig}.log",
+    benchmark:
+        "logs/benchmarks/{fig}.tsv",
     conda:
         ENV
     script:

@@ -18,6 +18,8 @@ rule missile_gs_plant:
         config=config_sections(*missile.SECTIONS["missile_gs"]),
     log:
         "logs/missile_gs/plant.log",
+    benchmark:
+        "logs/benchmarks/missile_gs/plant.tsv",
     conda:
         ENV
     script:
@@ -34,6 +36,8 @@ rule missile_trajectories:
                                "designs/missile_gs/trajectory_1", "designs/missile_gs/trajectory_2"),
     log:
         "logs/missile_gs/trajectories.log",
+    benchmark:
+        "logs/benchmarks/missile_gs/trajectories.tsv",
     conda:
         ENV
     script:
@@ -53,6 +57,8 @@ rule missile_gs_simulation:
                                "designs/missile_gs/trajectory_1", "designs/missile_gs/trajectory_2"),
     log:
         "logs/missile_gs/simulation.log",
+    benchmark:
+        "logs/benchmarks/missile_gs/simulation.tsv",
     conda:
         ENV
     script:
@@ -65,11 +71,13 @@ rule plot_fig7_2:
         trajectories="results/missile_gs/trajectories.npz",
     output:
         pdf="figures/fig7_2.pdf",
-        png="figures/fig7_2.png",
+        png=figure_report("figures/fig7_2.png"),
     params:
         config=config_sections("plots/dpi"),
     log:
         "logs/fig7_2.log",
+    benchmark:
+        "logs/benchmarks/fig7_2.tsv",
     conda:
         ENV
     script:
@@ -82,11 +90,13 @@ rule plot_fig7_3:
         traces="results/missile_gs/simulation.npz",
     output:
         pdf="figures/fig7_3.pdf",
-        png="figures/fig7_3.png",
+        png=figure_report("figures/fig7_3.png"),
     params:
         config=config_sections("plots/dpi"),
     log:
         "logs/fig7_3.log",
+    benchmark:
+        "logs/benchmarks/fig7_3.tsv",
     conda:
         ENV
     script:

@@ -9,6 +9,8 @@ rule environment:
         "results/environment.json",
     log:
         "logs/environment.log",
+    benchmark:
+        "logs/benchmarks/environment.tsv",
     conda:
         ENV
     script:
@@ -25,6 +27,8 @@ rule summary:
         sources=lambda wildcards: SUMMARY_SOURCES,
     log:
         "logs/summary.log",
+    benchmark:
+        "logs/benchmarks/summary.tsv",
     conda:
         ENV
     script:
@@ -40,8 +44,12 @@ rule reproduction_report:
         figures="config/figures.yaml",
     output:
         report="results/reproduction_report.md",
+        html=report("results/reproduction_report.html", category="Reproduction table",
+                    caption="../report/reproduction.rst"),
     log:
         "logs/reproduction_report.log",
+    benchmark:
+        "logs/benchmarks/reproduction_report.tsv",
     localrule: True
     conda:
         ENV
@@ -62,6 +70,8 @@ rule table:
         config=lambda wildcards: config_sections(*TABLE_SECTIONS[wildcards.table]),
     log:
         "logs/table{table}.log",
+    benchmark:
+        "logs/benchmarks/table{table}.tsv",
     conda:
         ENV
     script:
@@ -75,7 +85,7 @@ rule diagram:
         lib=library("diagram"),
     output:
         pdf="figures/{tag}.pdf",
-        png="figures/{tag}.png",
+        png=figure_report("figures/{tag}.png"),
     wildcard_constraints:
         tag=figures_drawn_by("diagram"),
     params:
@@ -83,6 +93,8 @@ rule diagram:
         config=lambda wildcards: config_sections(*diagram_sections(FIGURES[wildcards.tag]), "plots/dpi"),
     log:
         "logs/{tag}.log",
+    benchmark:
+        "logs/benchmarks/{tag}.tsv",
     conda:
         ENV
     script:
@@ -106,6 +118,8 @@ rule hinf_synthesis:
         config=config_sections("designs/{design}/synthesis"),
     log:
         "logs/{design}/hinf_synthesis.log",
+    benchmark:
+        "logs/benchmarks/{design}/hinf_synthesis.tsv",
     conda:
         ENV
     script:
@@ -129,6 +143,8 @@ rule lft_synthesis:
         config=config_sections("designs/{design}/synthesis", "numerics/random_seed"),
     log:
         "logs/{design}/lft_synthesis.log",
+    benchmark:
+        "logs/benchmarks/{design}/lft_synthesis.tsv",
     conda:
         ENV
     script:
@@ -152,6 +168,8 @@ rule polytopic_synthesis:
         config=config_sections("designs/{design}/synthesis", "numerics/random_seed"),
     log:
         "logs/{design}/polytopic_synthesis.log",
+    benchmark:
+        "logs/benchmarks/{design}/polytopic_synthesis.tsv",
     conda:
         ENV
     script:

@@ -40,7 +40,7 @@ if fig_name in ("fig5_4", "fig5_5"):
     ax.set_title("Sensitivity S and $W_1^{-1}$" if loop == "S" else "Complementary sensitivity T and $W_3^{-1}$")
 elif fig_name == "fig5_6":
     plot_sigmas(controller, r"$\sigma_i(K)$")
-    ax.set_title(f"Singular values of the H-infinity controller K ({controller.nstates} states)")
+    ax.set_title(rf"Singular values of the H$_\infty$ controller K ({controller.nstates} states)")
 else:
     loop = "S" if fig_name == "fig5_9" else "T"
     for i, q2 in enumerate(design["analysis"]["q2_deg"]):
