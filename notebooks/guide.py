@@ -1,0 +1,92 @@
+"""Helpers shared by the chapter notebooks (``chapter5.py``, ``chapter6.py``, ``chapter7.py``).
+
+The notebooks only *read* what the pipeline cached under ``results/`` and
+``figures/`` (``snakemake -j2``); nothing here runs a synthesis.  A result that
+has not been built yet is reported as "not built yet" instead of failing, so
+that a notebook runs at every stage of the pipeline.
+"""
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+
+def find_root(start: Path | None = None) -> Path:
+    """The repository root: the first directory at or above ``start`` (default: the working
+    directory) that holds ``config/figures.yaml``."""
+    here = Path.cwd() if start is None else Path(start)
+    for folder in (here, *here.resolve().parents):
+        if (folder / "config" / "figures.yaml").is_file():
+            return folder
+    raise FileNotFoundError(f"no config/figures.yaml at or above {here}: open the notebook inside the repository")
+
+
+ROOT = find_root()
+if (ROOT / "src" / "lmicontrol").is_dir() and str(ROOT / "src") not in sys.path:
+    sys.path.insert(0, str(ROOT / "src"))          # the library, also when it is not pip-installed
+
+from lmicontrol.files import read_yaml  # noqa: E402
+from lmicontrol.report import BEYOND_THE_THESIS, figure_chapter  # noqa: E402
+
+RESULTS = ROOT / "results"
+FIGURES = ROOT / "figures"
+CONFIG = read_yaml(ROOT / "config" / "config.yaml")
+REGISTRY = read_yaml(ROOT / "config" / "figures.yaml")["figures"]
+_shown: set[str] = set()
+
+
+def _display(obj) -> None:
+    try:
+        from IPython.display import display
+    except ImportError:          # plain `python chapter5.py`
+        print(obj)
+    else:
+        display(obj)
+
+
+def result(relative: str):
+    """The cached result ``results/<relative>`` (``.json`` as a dict, other files as their path), or
+    ``None`` after printing "not built yet" when the pipeline has not made it."""
+    path = RESULTS / relative
+    if not path.is_file():
+        print(f"results/{relative}: not built yet (run `snakemake -j2` in {ROOT})")
+        return None
+    return json.loads(path.read_text()) if path.suffix == ".json" else path
+
+
+def show_figures(*tags: str) -> None:
+    """Show figures of the registry (``config/figures.yaml``) with their number and caption, or say
+    "not built yet"."""
+    from IPython.display import Image, Markdown
+    for tag in tags:
+        fig = REGISTRY[tag]
+        _shown.add(tag)
+        png = FIGURES / f"{tag}.png"
+        title = f"**Figure {fig['number']}**: {fig['caption']}"
+        if fig.get("status") == "implemented" and png.is_file():
+            _display(Markdown(title + f"  (`snakemake -j2 {tag}`)"))
+            _display(Image(filename=str(png), width=640))
+        else:
+            _display(Markdown(title + " — *not built yet*"))
+
+
+def show_remaining_figures(chapter: str, extras_matching: str) -> None:
+    """Show the figures of ``chapter`` (a report category, e.g. ``"Chapter 5"``) that the notebook has
+    not shown yet, and the figures beyond the thesis whose tag contains ``extras_matching`` (e.g.
+    ``"rtac"``): figures added to the registry later appear here without editing the notebook."""
+    rest = [tag for tag, fig in REGISTRY.items() if tag not in _shown and (
+        figure_chapter(fig) == chapter
+        or (figure_chapter(fig) == BEYOND_THE_THESIS and extras_matching in tag))]
+    if not rest:
+        print(f"Every figure of {chapter} (and beyond the thesis, for {extras_matching!r}) in "
+              "config/figures.yaml is shown above.")
+    show_figures(*rest)
+
+
+def table(relative: str) -> None:
+    """Show a Markdown table the pipeline rendered (``results/tables/...``), or say "not built yet"."""
+    from IPython.display import Markdown
+    path = result(relative)
+    if path is not None:
+        _display(Markdown(path.read_text()))
