@@ -28,7 +28,7 @@
 # %%
 import numpy as np
 
-from guide import CONFIG, ROOT, result, show_figures, show_remaining_figures, table
+from guide import CONFIG, ROOT, result, show_figures, show_remaining_figures, weights_table, table
 from lmicontrol import io
 from lmicontrol.analysis.norms import hinf_norm, spectral_abscissa
 from lmicontrol.cases import design_weights
@@ -80,8 +80,7 @@ if path is not None:
 # with the coupling condition $\begin{bmatrix} R & I \\ I & S \end{bmatrix} \ge 0$).
 
 # %%
-for name, weight in design_weights(CONFIG, "manip_hinf").items():
-    print(f"{name}(s) = {np.poly1d(weight.num)} / ({np.poly1d(weight.den)})".replace("\n", " "))
+weights_table(design_weights(CONFIG, "manip_hinf"))
 show_figures("fig5_2", "fig5_3")
 
 # %%
@@ -119,8 +118,7 @@ show_figures("fig5_7", "fig5_8", "fig5_9", "fig5_10", "fig5_11")
 # Figures 5.15–5.18.
 
 # %%
-for name, weight in design_weights(CONFIG, "manip_mu").items():
-    print(f"{name}(s) = {np.poly1d(weight.num)} / ({np.poly1d(weight.den)})".replace("\n", " "))
+weights_table(design_weights(CONFIG, "manip_mu"))
 mu = result("manip_mu/synthesis.json")
 if mu is not None:
     print({key: mu[key] for key in ("gamma", "order", "mu_peak", "rp_mu_peak") if key in mu})

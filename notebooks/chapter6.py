@@ -25,7 +25,7 @@
 # %%
 import numpy as np
 
-from guide import CONFIG, ROOT, result, show_figures, show_remaining_figures, table
+from guide import CONFIG, ROOT, result, show_figures, show_remaining_figures, weights_table, table
 from lmicontrol import io
 from lmicontrol.analysis.norms import hinf_norm, spectral_abscissa
 from lmicontrol.cases import design_weights
@@ -67,8 +67,7 @@ show_figures("fig6_2")
 # closed-loop mapping $d \to [\theta\ z]^T$ with $W_3^{-1}$; Figure 6.6 is the impulse response.
 
 # %%
-for name, weight in design_weights(CONFIG, "rtac_hinf").items():
-    print(f"{name}(s) = {np.poly1d(weight.num)} / ({np.poly1d(weight.den)})".replace("\n", " "))
+weights_table(design_weights(CONFIG, "rtac_hinf"))
 show_figures("fig6_3", "fig6_4")
 synthesis = result("rtac_hinf/synthesis.json")
 plant_path, controller_path = result("rtac_hinf/plant.npz"), result("rtac_hinf/controller.npz")
@@ -109,6 +108,7 @@ show_figures("fig6_7")
 
 # %%
 table("tables/table6_2.md")
+weights_table(design_weights(CONFIG, "rtac_gs"))
 show_figures("fig6_8", "fig6_9")
 gs = result("rtac_gs/synthesis.json")
 if gs is not None:

@@ -25,7 +25,7 @@
 # %%
 import numpy as np
 
-from guide import CONFIG, ROOT, result, show_figures, show_remaining_figures
+from guide import CONFIG, ROOT, result, show_figures, show_remaining_figures, weights_table
 from lmicontrol import io
 from lmicontrol.analysis.norms import hinf_norm, spectral_abscissa
 from lmicontrol.cases import design_weights
@@ -55,8 +55,7 @@ show_figures("fig7_1")
 # from the LMIs (4.3.9)–(4.3.12).  The thesis reports γ = 0.33 (docs/assumptions.md item 25).
 
 # %%
-for name, weight in design_weights(CONFIG, "missile_gs").items():
-    print(f"{name}(s) = {np.poly1d(weight.num)} / ({np.poly1d(weight.den)})".replace("\n", " "))
+weights_table(design_weights(CONFIG, "missile_gs"))
 synthesis = result("missile_gs/synthesis.json")
 if synthesis is not None:
     print(f"gamma = {synthesis['gamma']:.4f} (thesis 0.33), LMI optimum {synthesis['gamma_lmi']:.4f}, "

@@ -90,3 +90,30 @@ def table(relative: str) -> None:
     path = result(relative)
     if path is not None:
         _display(Markdown(path.read_text()))
+
+
+def polynomial(coefficients, var: str = "s") -> str:
+    """``(1, 0.201)`` -> ``'s + 0.201'`` (descending powers)."""
+    degree = len(coefficients) - 1
+    terms = []
+    for k, c in enumerate(coefficients):
+        power = degree - k
+        if c == 0:
+            continue
+        magnitude = abs(c)
+        number = "" if (magnitude == 1 and power) else f"{magnitude:.4g}"
+        monomial = "" if power == 0 else (var if power == 1 else f"{var}^{power}")
+        terms.append(("-" if c < 0 else "+", (number + (" " if number and monomial else "") + monomial)))
+    if not terms:
+        return "0"
+    text = ("-" if terms[0][0] == "-" else "") + terms[0][1]
+    return text + "".join(f" {sign} {body}" for sign, body in terms[1:])
+
+
+def weights_table(weights: dict) -> None:
+    """Show weights (:func:`lmicontrol.cases.design_weights`) as ``W(s) = num(s) / den(s)``: the weights
+    themselves, also where the thesis prints their inverses (``given: inverse`` in the config)."""
+    from IPython.display import Markdown
+    rows = ["| weight | W(s) (the weight itself; the thesis prints most as W⁻¹) |", "| --- | --- |"]
+    rows += [f"| {name} | ({polynomial(w.num)}) / ({polynomial(w.den)}) |" for name, w in weights.items()]
+    _display(Markdown("\n".join(rows)))

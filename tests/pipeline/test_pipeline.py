@@ -8,10 +8,8 @@ a second run does nothing, touching a library file or a config section reruns
 exactly the jobs that depend on it, and rerunning a subset of the jobs gives
 byte-identical files (instead of a second full run).
 """
-import hashlib
 import json
 import os
-import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -20,45 +18,10 @@ import numpy as np
 import pytest
 import yaml
 
-REPO = Path(__file__).resolve().parents[2]
-PIPELINE_FILES = ["Snakefile", "workflow", "config", "src"]
+from lmicontrol.report import BEYOND_THE_THESIS, figure_chapter
+from snakemake_workspace import REPO, digests, make_workspace, run_snakemake
+
 pytestmark = pytest.mark.slow
-
-
-def make_workspace(dest: Path) -> Path:
-    dest.mkdir(parents=True, exist_ok=True)
-    for name in PIPELINE_FILES:
-        src = REPO / name
-        if src.is_dir():
-            shutil.copytree(src, dest / name, ignore=shutil.ignore_patterns("__pycache__", "*.egg-info"))
-        else:
-            shutil.copy2(src, dest / name)
-    return dest
-
-
-def run_snakemake(workspace: Path, *args, check=True):
-    cmd = [sys.executable, "-m", "snakemake", "--cores", "2", "--directory", str(workspace),
-           "--snakefile", str(workspace / "Snakefile"), *args]
-    proc = subprocess.run(cmd, cwd=workspace, capture_output=True, text=True, timeout=1800)
-    if check and proc.returncode != 0:
-        raise AssertionError(f"snakemake {' '.join(args)} failed:\n{proc.stdout[-4000:]}\n{proc.stderr[-4000:]}")
-    return proc
-
-
-def digests(workspace: Path) -> dict:
-    out = {}
-    for folder in ("figures", "results"):
-        for path in sorted((workspace / folder).rglob("*")):
-            if path.is_file():
-                out[str(path.relative_to(workspace))] = hashlib.sha256(path.read_bytes()).hexdigest()
-    return out
-
-
-@pytest.fixture(scope="module")
-def built(tmp_path_factory):
-    workspace = make_workspace(tmp_path_factory.mktemp("run1"))
-    run_snakemake(workspace)
-    return workspace
 
 
 def implemented_figures():
@@ -173,7 +136,8 @@ def test_tables_and_provenance(built):
     report = (built / "results" / "reproduction_report.md").read_text()
     figures = yaml.safe_load((REPO / "config" / "figures.yaml").read_text())["figures"]
     built_tags = [tag for tag, fig in figures.items() if fig["status"] == "implemented"]
-    assert f"{len(built_tags)} of the 49 figures" in report
+    thesis_tags = [tag for tag in built_tags if figure_chapter(figures[tag]) != BEYOND_THE_THESIS]
+    assert f"{len(thesis_tags)} of the 49 figures" in report
     assert all(f"(../figures/{tag}.png)" in report for tag in built_tags)
     summary = json.loads((built / "results" / "summary.json").read_text())
     assert f"| RTAC H∞ γ | 0.735 | {summary['rtac_hinf']['gamma']:.5g} |" in report
