@@ -22,7 +22,7 @@ from typing import Any
 
 from .errors import ConfigError
 
-__all__ = ["CHAPTERS", "BEYOND_THE_THESIS", "figure_chapter", "rebuild_command", "figure_labels", "lookup",
+__all__ = ["CHAPTERS", "BEYOND_THE_THESIS", "FIGURE_SPACE", "figure_chapter", "rebuild_command", "figure_labels", "lookup",
            "comparison_rows", "reproduction_report", "reproduction_table_html"]
 
 _KINDS = ("value", "upper_bound", "lower_bound")
@@ -55,15 +55,24 @@ def rebuild_command(tag: str) -> str:
     return f"snakemake -j2 {tag}"
 
 
+#: Pads a one-digit figure number in the report's lists ("6.2" -> "6. 2", a FIGURE SPACE U+2007):
+#: the report sorts its rows as strings, and this keeps 6.2 before 6.10.
+FIGURE_SPACE = "\u2007"
+
+
 def figure_labels(tag: str, figure: dict) -> dict:
     """Labels of a figure in Snakemake's report: number, caption and the command that rebuilds it.
 
-    Braces are doubled: Snakemake expands wildcards in label values.
+    A one-digit number after the dot is padded with :data:`FIGURE_SPACE` (the report sorts the
+    rows as strings); braces are doubled (Snakemake expands wildcards in label values).
     """
     def text(value) -> str:
         return str(value).replace("{", "{{").replace("}", "}}")
-    return {"figure": text(figure.get("number", tag)), "caption": text(figure.get("caption", "")),
-            "rebuild": rebuild_command(tag)}
+    number = str(figure.get("number", tag))
+    head, dot, minor = number.partition(".")
+    if dot and len(minor) == 1:
+        number = f"{head}.{FIGURE_SPACE}{minor}"
+    return {"figure": text(number), "caption": text(figure.get("caption", "")), "rebuild": rebuild_command(tag)}
 
 
 def _thesis_figures(figures: dict) -> dict:

@@ -17,7 +17,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from lmicontrol.report import comparison_rows, figure_chapter, rebuild_command
+from lmicontrol.report import FIGURE_SPACE, comparison_rows, figure_chapter, rebuild_command
 from snakemake_workspace import REPO, run_snakemake
 
 pytestmark = pytest.mark.slow
@@ -90,7 +90,9 @@ def test_every_built_figure_is_in_the_report(built, report, registry):
         fig, key = registry[tag], f"figures/{tag}.png"
         assert key in results, f"{tag} is not in the report"
         entry = results[key]
-        assert entry["labels"] == {"figure": fig["number"], "caption": fig["caption"], "rebuild": rebuild_command(tag)}
+        assert entry["labels"] == {"figure": fig["number"].replace(".", "." + FIGURE_SPACE)
+                                   if len(fig["number"].partition(".")[2]) == 1 else fig["number"],
+                                   "caption": fig["caption"], "rebuild": rebuild_command(tag)}
         subcategory = "Block diagrams" if fig["kind"] == "diagram" else "Computed figures"
         assert key in categories[figure_chapter(fig)][subcategory], tag
         # the caption shown under the figure: number, thesis caption, the command that rebuilds it
@@ -152,7 +154,9 @@ window.addEventListener("load", function () {{
   }}, 500);
 }});
 </script>"""
-    page = path.read_text(encoding="utf-8").replace("</body>", script + "</body>")
+    page = path.read_text(encoding="utf-8")
+    end = page.rindex("</body>")                   # the page's own end: scripts embed "</body>" in strings
+    page = page[:end] + script + page[end:]
     copy = path.with_name(f"clicked_{Path(figure_key).stem}.html")
     copy.write_text(page, encoding="utf-8")
     return copy
@@ -172,6 +176,9 @@ def test_chromium_shows_the_figures(report, registry):
         # figures with their numbers and captions as text
         assert re.search(r'<img src="data:image/png;base64,', dom), f"{tag}: no image rendered"
         assert registry[tag]["caption"] in dom
+        # the chapter's list is in the thesis's order (the report sorts labels with localeCompare)
+        assert dom.index(f"{figure_chapter(registry[tag])[-1]}.{FIGURE_SPACE}2<") < dom.index(
+            f"{figure_chapter(registry[tag])[-1]}.10<")
         shot = shots / f"{tag}.png"
         chromium(f"--screenshot={shot}", copy.as_uri())
         assert shot.is_file() and shot.stat().st_size > 20_000, f"{tag}: screenshot missing or blank"

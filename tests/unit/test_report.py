@@ -101,7 +101,9 @@ def test_figure_chapters_and_labels():
     assert figure_chapter({"number": "X.2"}) == figure_chapter({"number": "extra"}) == BEYOND_THE_THESIS
     assert figure_chapter({"number": "6.2", "chapter": "Beyond the thesis"}) == BEYOND_THE_THESIS
     labels = figure_labels("fig6_2", {"number": "6.2", "caption": "a {b}"})
-    assert labels == {"figure": "6.2", "caption": "a {{b}}", "rebuild": "snakemake -j2 fig6_2"}
+    assert labels == {"figure": "6.\u20072", "caption": "a {{b}}", "rebuild": "snakemake -j2 fig6_2"}
+    assert figure_labels("fig6_10", {"number": "6.10"})["figure"] == "6.10"
+    assert figure_labels("figB_1", {"number": "B.1"})["figure"] == "B.\u20071"
 
 
 def test_bad_assumption_reference_is_named():
