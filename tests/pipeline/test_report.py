@@ -45,20 +45,24 @@ class TableRows(HTMLParser):
 
     def __init__(self, table_id):
         super().__init__()
-        self.table_id, self.rows, self._inside, self._cell = table_id, [], False, None
+        self.table_id, self.rows, self._inside, self._body, self._cell = table_id, [], False, False, None
 
     def handle_starttag(self, tag, attrs):
         if tag == "table" and dict(attrs).get("id") == self.table_id:
             self._inside = True
-        elif self._inside and tag == "tr":
+        elif self._inside and tag == "tbody":
+            self._body = True
+        elif self._body and tag == "tr":
             self.rows.append([])
-        elif self._inside and tag == "td":
+        elif self._body and tag == "td":
             self._cell = ""
 
     def handle_endtag(self, tag):
         if tag == "td" and self._cell is not None:
             self.rows[-1].append(self._cell)
             self._cell = None
+        elif tag == "tbody":
+            self._body = False
         elif tag == "table":
             self._inside = False
 
@@ -96,7 +100,9 @@ def test_every_built_figure_is_in_the_report(built, report, registry):
         subcategory = "Block diagrams" if fig["kind"] == "diagram" else "Computed figures"
         assert key in categories[figure_chapter(fig)][subcategory], tag
         # the caption shown under the figure: number, thesis caption, the command that rebuilds it
-        assert f"Figure {fig['number']}" in entry["caption"] and rebuild_command(tag) in entry["caption"]
+        shown = " ".join(re.sub(r"<[^>]+>", "", entry["caption"]).split())
+        assert f"Figure {fig['number']} ({figure_chapter(fig)}): {fig['caption']}" in shown, shown
+        assert rebuild_command(tag) in shown
         assert decoded(entry["data_uri"]) == (built / "figures" / f"{tag}.png").read_bytes()
     planned = [tag for tag, fig in registry.items() if fig["status"] != "implemented"]
     assert not any(f"figures/{tag}.png" in results for tag in planned)
@@ -174,11 +180,12 @@ def test_chromium_shows_the_figures(report, registry):
         dom = chromium("--dump-dom", copy.as_uri()).stdout
         # the figure is rendered as an image of the embedded PNG, next to the chapter's list of
         # figures with their numbers and captions as text
-        assert re.search(r'<img src="data:image/png;base64,', dom), f"{tag}: no image rendered"
+        assert re.search(rf'<img src="data:image/png;[^"]*filename={tag}\.png;base64,', dom), f"{tag}: no image"
         assert registry[tag]["caption"] in dom
         # the chapter's list is in the thesis's order (the report sorts labels with localeCompare)
-        assert dom.index(f"{figure_chapter(registry[tag])[-1]}.{FIGURE_SPACE}2<") < dom.index(
-            f"{figure_chapter(registry[tag])[-1]}.10<")
+        chapter = registry[tag]["number"].partition(".")[0]
+        listed = [int(n) for n in re.findall(rf">{chapter}\.{FIGURE_SPACE}?(\d+)</td>", dom)]
+        assert len(listed) >= 3 and listed == sorted(listed), listed
         shot = shots / f"{tag}.png"
         chromium(f"--screenshot={shot}", copy.as_uri())
         assert shot.is_file() and shot.stat().st_size > 20_000, f"{tag}: screenshot missing or blank"
