@@ -90,9 +90,9 @@ def test_gamma_sweep_through_the_local_cluster_profile(tmp_path):
     assert sweep["gamma"] == pytest.approx(reference["gamma"], rel=1e-6)
 
 
-def test_slurm_profile_names_existing_rules():
+def test_slurm_profile_names_existing_rules(tmp_path):
     """profiles/slurm sets resources per rule: every rule it names exists, every job gets a runtime and
-    memory, and it runs through the SLURM executor plugin (pinned in requirements.lock)."""
+    memory, and Snakemake plans a run with it and the SLURM executor plugin (pinned in requirements.lock)."""
     profile = yaml.safe_load((REPO / "profiles" / "slurm" / "config.yaml").read_text())
     assert profile["executor"] == "slurm"
     assert {"mem_mb", "runtime"} <= set(profile["default-resources"])
@@ -101,4 +101,6 @@ def test_slurm_profile_names_existing_rules():
     assert listed.returncode == 0, listed.stderr[-2000:]
     rules = set(listed.stdout.split())
     assert set(profile["set-resources"]) <= rules, set(profile["set-resources"]) - rules
-    import snakemake_executor_plugin_slurm  # noqa: F401  (the executor the profile names is installed)
+    workspace = make_workspace(tmp_path / "slurm")
+    plan = run_snakemake(workspace, "--profile", "profiles/slurm", "-n", TARGET)
+    assert "rtac_linearize_open_loop" in plan.stdout
