@@ -18,6 +18,7 @@ pytestmark = pytest.mark.slow
 
 # A small target whose first job takes a few seconds: Figure 6.2 (linearization, sigma sweep, plot).
 TARGET = "fig6_2"
+FIRST_JOB_LOG = "logs/rtac_linearize_open_loop.log"
 
 
 def incomplete_markers(workspace) -> list:
@@ -39,18 +40,21 @@ def wait_for_group(pgid: int, timeout: float = 300.0) -> None:
 
 
 def interrupt_mid_job(workspace, log_path) -> None:
-    """Start ``snakemake -j2 TARGET`` and kill the Snakemake process (SIGKILL, as when a session or a
-    terminal dies) while its first job runs; the job itself runs to its end, orphaned."""
+    """Start ``snakemake -j2 TARGET`` and interrupt the Snakemake process (SIGINT to it alone, as
+    ``kill -INT`` or a harness stopping the command does) while its first job runs: Snakemake stops
+    and releases its lock, the job -- not signalled -- runs to its end and writes its outputs, which
+    stay marked incomplete (the state of issue 12: IncompleteFilesException on the next run)."""
     with open(log_path, "w") as log:
         proc = subprocess.Popen(snakemake_command(workspace, TARGET), cwd=workspace, stdout=log,
                                 stderr=subprocess.STDOUT, start_new_session=True)
         deadline = time.monotonic() + 300
-        while not incomplete_markers(workspace):
+        # the first job's script is running (it opened its log after its imports)
+        while not (incomplete_markers(workspace) and (workspace / FIRST_JOB_LOG).is_file()):
             assert proc.poll() is None, f"the run ended before a job started: {log_path.read_text()[-2000:]}"
             assert time.monotonic() < deadline, "no job started within 300 s"
             time.sleep(0.05)
-        proc.send_signal(signal.SIGKILL)
-        proc.wait()
+        proc.send_signal(signal.SIGINT)
+        proc.wait(timeout=300)
     wait_for_group(proc.pid)
 
 
