@@ -39,6 +39,8 @@ rule manip_mu_design:
         config=config_sections(*MU_SECTIONS),
     log:
         "logs/manip_mu/design.log",
+    benchmark:
+        "logs/benchmarks/manip_mu/design.tsv",
     conda:
         ENV
     script:
@@ -57,6 +59,8 @@ rule manip_mu_structures:
         config=config_sections(*MU_SECTIONS),
     log:
         "logs/manip_mu/structures.log",
+    benchmark:
+        "logs/benchmarks/manip_mu/structures.tsv",
     conda:
         ENV
     script:
@@ -72,6 +76,8 @@ rule manip_mu_summary:
         "results/manip_mu/summary.json",
     log:
         "logs/manip_mu/summary.log",
+    benchmark:
+        "logs/benchmarks/manip_mu/summary.tsv",
     conda:
         ENV
     script:
@@ -90,6 +96,8 @@ rule manip_mu_worst_case:
         config=config_sections(*MU_SECTIONS, "designs/manip_mu/analysis"),
     log:
         "logs/manip_mu/worst_case.log",
+    benchmark:
+        "logs/benchmarks/manip_mu/worst_case.tsv",
     conda:
         ENV
     script:
@@ -108,6 +116,8 @@ rule manip_mu_q2_point:
         config=config_sections(*MU_SECTIONS),
     log:
         "logs/manip_mu/q2/q2_{q2}.log",
+    benchmark:
+        "logs/benchmarks/manip_mu/q2/q2_{q2}.tsv",
     conda:
         ENV
     script:
@@ -125,6 +135,8 @@ rule manip_mu_q2_sweep:
         config=config_sections("manipulator/parameters", "designs/manip_mu/analysis/q2_stability_step"),
     log:
         "logs/manip_mu/q2_sweep.log",
+    benchmark:
+        "logs/benchmarks/manip_mu/q2_sweep.tsv",
     conda:
         ENV
     script:
@@ -145,6 +157,8 @@ rule manip_mu_reduce:
         config=config_sections(*MU_SECTIONS, "designs/{design}", "designs/manip_mu/analysis/q2_stability_step"),
     log:
         "logs/{design}/reduction.log",
+    benchmark:
+        "logs/benchmarks/{design}/reduction.tsv",
     conda:
         ENV
     script:
@@ -167,6 +181,8 @@ rule manip_mu_nonlinear:
         config=config_sections("manipulator/parameters", "designs/{design}/{section}"),
     log:
         "logs/{design}/{section}.log",
+    benchmark:
+        "logs/benchmarks/{design}/{section}.tsv",
     conda:
         ENV
     script:
@@ -184,7 +200,7 @@ rule plot_manip_mu:
         controller="results/manip_mu/controller.npz",
     output:
         pdf="figures/{fig}.pdf",
-        png="figures/{fig}.png",
+        png=figure_report("figures/{fig}.png"),
     wildcard_constraints:
         fig=figures_drawn_by("plot_manip_mu"),
     params:
@@ -192,6 +208,8 @@ rule plot_manip_mu:
                                "plots"),
     log:
         "logs/{fig}.log",
+    benchmark:
+        "logs/benchmarks/{fig}.tsv",
     conda:
         ENV
     script:
@@ -206,11 +224,13 @@ rule plot_fig5_27:
         lpv="results/manip_lpv/nonlinear.npz",
     output:
         pdf="figures/fig5_27.pdf",
-        png="figures/fig5_27.png",
+        png=figure_report("figures/fig5_27.png"),
     params:
         config=config_sections("plots/dpi"),
     log:
         "logs/fig5_27.log",
+    benchmark:
+        "logs/benchmarks/fig5_27.tsv",
     conda:
         ENV
     script:
@@ -225,11 +245,13 @@ rule plot_extra_mu_structures:
         sweep="results/manip_mu/q2_sweep.json",
     output:
         pdf="figures/extra_mu_structures.pdf",
-        png="figures/extra_mu_structures.png",
+        png=figure_report("figures/extra_mu_structures.png"),
     params:
         config=config_sections("plots/dpi"),
     log:
         "logs/extra_mu_structures.log",
+    benchmark:
+        "logs/benchmarks/extra_mu_structures.tsv",
     conda:
         ENV
     script:
