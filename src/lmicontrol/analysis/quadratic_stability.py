@@ -36,7 +36,6 @@ library offers ``quadstab``.
 from __future__ import annotations
 
 import time
-import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -44,6 +43,7 @@ import scipy.linalg as sla
 import cvxpy as cp
 
 from ..errors import ConfigError, InfeasibleError, SolverError
+from ..lmi import SolverPolicy, solve_sdp
 
 __all__ = ["QuadraticStabilityResult", "quadratic_stability", "lyapunov_derivative"]
 
@@ -195,13 +195,10 @@ def quadratic_stability(E_vertices, A_vertices, *, relaxation: str = "auto", sol
                 cons.append(_sym(M + M.T) << 0)                              # cross terms a_i a_k
     prob = cp.Problem(cp.Maximize(t), cons)
     t0 = time.perf_counter()
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", UserWarning)
-        try:
-            prob.solve(solver=solver)
-        except cp.error.SolverError as exc:
-            raise SolverError(f"quadratic_stability: solver {solver} failed ({exc}); try solver='SCS' "
-                              "or scaling=True") from exc
+    rec = solve_sdp(prob, SolverPolicy(solver, options={}))       # cvxpy's default solver settings
+    if rec.failed:
+        raise SolverError(f"quadratic_stability: solver {solver} failed ({rec.error}); try solver='SCS' "
+                          "or scaling=True")
     info = dict(status=prob.status, solver=solver, time=time.perf_counter() - t0, state_scaling=d,
                 n_vertices=N, n_pairs=N * (N - 1) // 2 if relaxation == "pairwise" else 0)
     if prob.status in (cp.INFEASIBLE, cp.INFEASIBLE_INACCURATE):
