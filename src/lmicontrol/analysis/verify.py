@@ -144,11 +144,8 @@ def closed_loop_stability(P, K, nmeas: int, ncon: int, *, balance: bool = True,
     With ``balance`` the controller is first brought to its Gramian-balanced
     realization (:func:`balance_realization`, ``method="gramian"``; TB01ID if
     AB09MD fails), so the verdict does not depend on the state coordinates of
-    ``K``.  (Measured on the SB10AD controller of the unscaled 5.4.2 plant,
-    entries up to 2.4e9: the closed loop of the raw realization has a computed
-    abscissa of +0.43, after TB01ID balancing +0.06 ... +0.49 depending on the
-    starting coordinates, after Gramian balancing -0.0030 from every starting
-    coordinate tried -- the true value, -0.003, is the W1 pole.)
+    ``K`` (why TB01ID balancing is not enough: ``benchmarks/mu_design_results.md``,
+    docs/assumptions.md 40).
 
     Returns
     -------
