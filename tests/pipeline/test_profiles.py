@@ -9,6 +9,7 @@ import signal
 import subprocess
 import time
 
+import psutil
 import pytest
 import yaml
 
@@ -18,7 +19,7 @@ pytestmark = pytest.mark.slow
 
 # A small target whose first job takes a few seconds: Figure 6.2 (linearization, sigma sweep, plot).
 TARGET = "fig6_2"
-FIRST_JOB_LOG = "logs/rtac_linearize_open_loop.log"
+FIRST_JOB_SCRIPT = "rtac_linearize.py"
 
 
 def incomplete_markers(workspace) -> list:
@@ -39,21 +40,39 @@ def wait_for_group(pgid: int, timeout: float = 300.0) -> None:
     raise AssertionError(f"jobs of the interrupted run still running after {timeout} s")
 
 
+def running_script(process) -> bool:
+    """Whether ``process`` runs the first job's script (Snakemake runs a copy under .snakemake/scripts)."""
+    try:
+        return any(FIRST_JOB_SCRIPT in part for part in process.cmdline())
+    except psutil.NoSuchProcess:
+        return False
+
+
 def interrupt_mid_job(workspace, log_path) -> None:
     """Start ``snakemake -j2 TARGET`` and interrupt the Snakemake process (SIGINT to it alone, as
     ``kill -INT`` or a harness stopping the command does) while its first job runs: Snakemake stops
     and releases its lock, the job -- not signalled -- runs to its end and writes its outputs, which
-    stay marked incomplete (the state of issue 12: IncompleteFilesException on the next run)."""
+    stay marked incomplete (the state of issue 12: IncompleteFilesException on the next run).
+
+    So that the interrupt lands while the job runs whatever the machine's load, the job's script is
+    paused (SIGSTOP) when the interrupt is sent and resumed (SIGCONT) two seconds later.
+    """
     with open(log_path, "w") as log:
         proc = subprocess.Popen(snakemake_command(workspace, TARGET), cwd=workspace, stdout=log,
                                 stderr=subprocess.STDOUT, start_new_session=True)
         deadline = time.monotonic() + 300
-        # the first job's script is running (it opened its log after its imports)
-        while not (incomplete_markers(workspace) and (workspace / FIRST_JOB_LOG).is_file()):
+        jobs = []
+        while not (incomplete_markers(workspace) and jobs):          # the first job has started
             assert proc.poll() is None, f"the run ended before a job started: {log_path.read_text()[-2000:]}"
             assert time.monotonic() < deadline, "no job started within 300 s"
-            time.sleep(0.05)
+            jobs = [child for child in psutil.Process(proc.pid).children(recursive=True) if running_script(child)]
+            time.sleep(0.02)
+        for job in jobs:
+            job.suspend()
         proc.send_signal(signal.SIGINT)
+        time.sleep(2.0)                  # Snakemake is stopping: it waits for the running job
+        for job in jobs:
+            job.resume()
         proc.wait(timeout=300)
     wait_for_group(proc.pid)
 
@@ -64,7 +83,8 @@ def test_an_interrupted_run_resumes_with_the_readme_command(tmp_path):
 
     workspace = make_workspace(tmp_path / "interrupted")
     interrupt_mid_job(workspace, tmp_path / "interrupted.log")
-    assert incomplete_markers(workspace), "the kill did not land while a job was running"
+    assert incomplete_markers(workspace), "the interrupt did not land while a job was running"
+    assert (workspace / "results" / "rtac" / "open_loop_plant.npz").is_file()   # the job finished, orphaned
     # without the default profile this is the failure users met (IncompleteFilesException)
     bare = run_snakemake(workspace, "--workflow-profile", "none", TARGET, check=False)
     assert bare.returncode != 0 and "--rerun-incomplete" in bare.stdout + bare.stderr
