@@ -30,7 +30,7 @@ notebooks: figures
 	  $(BIN)/jupytext --to ipynb --execute --run-path notebooks notebooks/chapter$$n.py || exit 1; \
 	done
 
-# Headless Chromium for the report's screenshot test (tests/pipeline/test_report.py): Debian's
+# Headless Chromium for the report's screenshot test (tests/pipeline/test_html_report.py): Debian's
 # package, installed when missing and we are root with apt-get (CI); otherwise that test is skipped.
 browser:
 	@if command -v chromium >/dev/null 2>&1; then :; \

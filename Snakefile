@@ -21,7 +21,7 @@ from lmicontrol.pipeline import (check_library_inputs, config_sections as _confi
                                  designs_with_method as _designs_with_method, diagram_sections, figure_outputs,
                                  figures_drawn_by as _figures_drawn_by, load_figure_registry, script_sources,
                                  sweep_values)
-from lmicontrol.report import figure_chapter, figure_labels  # noqa: E402
+from lmicontrol.report import figure_report as _figure_report  # noqa: E402
 
 configfile: "config/config.yaml"
 
@@ -61,24 +61,9 @@ designs_with_method = partial(_designs_with_method, config)
 report: "workflow/report/workflow.rst"
 
 
-REPORT_CAPTION = str(Path(workflow.basedir) / "workflow" / "report" / "figure.rst")
-
-
-def figure_report(path):
-    """A figure's PNG output (``"figures/{fig}.png"`` or ``"figures/fig6_2.png"``) marked for the report.
-
-    Category, subcategory and labels are looked up in the registry when the report is
-    made, so that they are no rerun trigger: a caption edit reruns nothing.
-    """
-    def entry(wildcards):
-        tag = Path(path.format(**dict(wildcards.items()))).stem
-        return tag, FIGURES[tag]
-
-    return report(path, caption=REPORT_CAPTION,
-                  category=lambda wildcards: figure_chapter(entry(wildcards)[1]),
-                  subcategory=lambda wildcards: ("Block diagrams" if entry(wildcards)[1]["kind"] == "diagram"
-                                                 else "Computed figures"),
-                  labels=lambda wildcards: figure_labels(*entry(wildcards)))
+# figure_report("figures/{fig}.png"): a figure's PNG output marked for the report (lmicontrol.report.figure_report).
+figure_report = partial(_figure_report, report, FIGURES,
+                        str(Path(workflow.basedir) / "workflow" / "report" / "figure.rst"))
 
 
 # Per-step metrics gathered into results/summary.json, and the tables; each case's rules add to them.

@@ -18,11 +18,13 @@ from __future__ import annotations
 import html
 import math
 import re
+from pathlib import Path
 from typing import Any
 
 from .errors import ConfigError
 
-__all__ = ["CHAPTERS", "BEYOND_THE_THESIS", "FIGURE_SPACE", "figure_chapter", "rebuild_command", "figure_labels", "lookup",
+__all__ = ["CHAPTERS", "BEYOND_THE_THESIS", "FIGURE_SPACE", "figure_chapter", "rebuild_command", "figure_labels",
+           "figure_report", "lookup",
            "comparison_rows", "reproduction_report", "reproduction_table_html"]
 
 _KINDS = ("value", "upper_bound", "lower_bound")
@@ -73,6 +75,28 @@ def figure_labels(tag: str, figure: dict) -> dict:
     if dot and len(minor) == 1:
         number = f"{head}.{FIGURE_SPACE}{minor}"
     return {"figure": text(number), "caption": text(figure.get("caption", "")), "rebuild": rebuild_command(tag)}
+
+
+def figure_report(report, figures: dict, caption: str, path: str):
+    """A figure's PNG output marked for Snakemake's HTML report (``snakemake --report``).
+
+    ``report`` is Snakemake's ``report`` flag function, ``figures`` the registry, ``caption`` the
+    path of the caption template (``workflow/report/figure.rst``) and ``path`` the output
+    (``"figures/{fig}.png"`` or ``"figures/fig6_2.png"``).  The category (:func:`figure_chapter`),
+    the subcategory (computed figures or block diagrams) and the labels (:func:`figure_labels`) are
+    functions of the job's wildcards, looked up in the registry when the report is made: they are
+    no rerun trigger, so a caption edit reruns nothing.  (Imported by the Snakefile only, so that
+    this module is no input of the jobs.)
+    """
+    def entry(wildcards):
+        tag = Path(path.format(**dict(wildcards.items()))).stem
+        return tag, figures[tag]
+
+    return report(path, caption=caption,
+                  category=lambda wildcards: figure_chapter(entry(wildcards)[1]),
+                  subcategory=lambda wildcards: ("Block diagrams" if entry(wildcards)[1]["kind"] == "diagram"
+                                                 else "Computed figures"),
+                  labels=lambda wildcards: figure_labels(*entry(wildcards)))
 
 
 def _thesis_figures(figures: dict) -> dict:
