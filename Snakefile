@@ -20,7 +20,7 @@ from lmicontrol.config import case_checks, check_config  # noqa: E402
 from lmicontrol.pipeline import (check_library_inputs, config_sections as _config_sections,  # noqa: E402
                                  designs_with_method as _designs_with_method, diagram_sections, figure_outputs,
                                  figures_drawn_by as _figures_drawn_by, load_figure_registry, script_sources,
-                                 sweep_values)
+                                 stepped_values, sweep_values)
 from lmicontrol.report import figure_report as _figure_report  # noqa: E402
 
 configfile: "config/config.yaml"

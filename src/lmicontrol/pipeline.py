@@ -27,7 +27,7 @@ from .reproducibility import pin_threads
 
 __all__ = ["ConfigView", "declared_config", "setup_script", "config_sections", "lookup", "library_sources",
            "script_sources", "check_library_inputs", "load_figure_registry", "figures_drawn_by", "designs_with_method",
-           "figure_tag", "figure_outputs", "diagram_options", "diagram_sections", "sweep_values"]
+           "figure_tag", "figure_outputs", "diagram_options", "diagram_sections", "sweep_values", "stepped_values"]
 
 #: The library package whose modules :func:`library_sources` follows.
 PACKAGE = "lmicontrol"
@@ -282,6 +282,11 @@ def diagram_options(figure: dict, config) -> dict:
     ``options: {q2_deg: designs/manip_hinf/q2_deg}``.
     """
     return {name: lookup(config, path) for name, path in figure.get("options", {}).items()}
+
+
+def stepped_values(start: float, stop: float, step: float) -> list[str]:
+    """:func:`sweep_values` from ``start`` to ``stop`` (inclusive) every ``step``."""
+    return sweep_values(start, stop, int(round((stop - start) / step)) + 1)
 
 
 def sweep_values(minimum: float, maximum: float, points: int) -> list[str]:

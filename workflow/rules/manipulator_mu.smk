@@ -2,9 +2,8 @@
 # reduction of the mu controller (lmicontrol.cases.manipulator_mu).
 
 MU_ANALYSIS = config["designs"]["manip_mu"]["analysis"]
-_Q2 = MU_ANALYSIS["q2_sweep"]
-MU_Q2 = [f"{_Q2['start'] + i * _Q2['step']:05.1f}"
-         for i in range(int(round((_Q2["stop"] - _Q2["start"]) / _Q2["step"])) + 1)]
+MU_Q2 = stepped_values(MU_ANALYSIS["q2_sweep"]["start"], MU_ANALYSIS["q2_sweep"]["stop"],
+                       MU_ANALYSIS["q2_sweep"]["step"])
 MU_SECTIONS = ("manipulator/parameters", "designs/manip_mu/method", "designs/manip_mu/weights",
                "designs/manip_mu/uncertainty_weight", "designs/manip_mu/dk")
 REDUCED_DESIGNS = designs_with_method("reduction")
@@ -111,7 +110,7 @@ rule manip_mu_q2_point:
     output:
         "results/manip_mu/q2/q2_{q2}.json",
     wildcard_constraints:
-        q2=r"\d{3}\.\d",
+        q2=r"[+-]\d{3}\.\d{3}",
     params:
         config=config_sections(*MU_SECTIONS),
     log:
@@ -173,7 +172,7 @@ rule manip_mu_nonlinear:
         traces="results/{design}/{section}_sim.npz",
         metrics="results/{design}/{section}_metrics.json",
     wildcard_constraints:
-        design="manip_mu|" + REDUCED_DESIGNS,
+        design=f"manip_mu|{REDUCED_DESIGNS}",
         section="nonlinear|comparison",
     params:
         design=lambda wildcards: wildcards.design,
