@@ -85,8 +85,8 @@ from ..lmi import SolverPolicy, explicit_projection_solution, null_space, solve_
 from .hinf_lmi import HinfLmiOptions
 from .rs_lmis import controller_from_transformed
 
-__all__ = ["PolynomialBasis", "RateModel", "LPVGridProblem", "LPVGridOptions", "LPVGridResult",
-           "LPVGridController", "TabulatedController", "CertificateReport", "lpv_grid_synthesis", "check_certificate",
+__all__ = ["PolynomialBasis", "RateModel", "LPVGridProblem", "ControllerOptions", "LPVGridOptions", "LPVGridResult",
+           "LPVGridController", "TabulatedController", "ThetaTable", "CertificateReport", "lpv_grid_synthesis", "check_certificate",
            "verify_frozen_controllers", "frozen_lti_bound", "tensor_grid", "check_points"]
 
 
@@ -311,6 +311,49 @@ class LPVGridProblem:
 
 
 @dataclass(frozen=True)
+class ControllerOptions:
+    """How the controller is reconstructed from the certificate ``(R(p), S(p))`` (step 5 of the module docstring).
+
+    Attributes
+    ----------
+    method : {"explicit", "central"}
+        ``"explicit"``: the explicit projection-lemma solution ``Theta^(p)`` at each
+        ``p``; its size grows like the inverse of the LMI margin, so on a singular
+        problem (``D12 = 0``, small ``D21``) near the optimum it is a very high-gain,
+        stiff controller.  ``"central"``: the analytic centre
+        ``Theta^*(p) = argmin weight/2 ||Theta^||_F^2 - sum_v log det(-L_v(p, Theta^))``
+        of the transformed closed-loop LMIs ``L_v`` (every rate vertex ``v``), which
+        is unique and analytic in ``p``; it is computed on a tensor ``table`` of the
+        box and interpolated multilinearly (in ``Theta^``, the controller then follows
+        from the inverse change of variables at ``p``), and the closed-loop LMI of
+        that interpolated controller is checked at the check points, the table cells
+        holding failures being split (refinement).
+    weight : float
+        Weight of ``||Theta^||_F^2`` (scaled coordinates) in the analytic centre: smaller
+        gives larger ``Theta^`` (and gains).
+    table : tuple of int, optional
+        Nodes per parameter of the initial table (default 9 each).
+    max_refinements : int
+        Rounds of splitting table cells that hold failing check points.
+    """
+
+    method: str = "explicit"
+    weight: float = 1e-2
+    table: tuple | None = None
+    max_refinements: int = 3
+
+    def __post_init__(self):
+        if self.method not in ("explicit", "central"):
+            raise ConfigError(f"ControllerOptions: method must be 'explicit' or 'central', not {self.method!r}")
+        if not self.weight > 0:
+            raise ConfigError("ControllerOptions: weight must be > 0")
+        if self.table is not None:
+            object.__setattr__(self, "table", tuple(int(k) for k in self.table))
+            if any(k < 2 for k in self.table):
+                raise ConfigError("ControllerOptions: table needs >= 2 nodes per parameter")
+
+
+@dataclass(frozen=True)
 class LPVGridOptions:
     """Options of :func:`lpv_grid_synthesis` (generic numerical defaults; designs set theirs in config).
 
@@ -345,6 +388,8 @@ class LPVGridOptions:
     rho_factor : float
         Explicit projection-lemma solution: ``rho = rho_factor * rho_min`` (a
         fixed factor keeps the controller continuous in ``p``).
+    controller : ControllerOptions
+        Reconstruction of the controller.
     """
 
     grid: tuple = (5, 5)
@@ -361,6 +406,7 @@ class LPVGridOptions:
     solver: str = "CLARABEL"
     rho_factor: float = 2.0
     gamma_guess: float = 1.0
+    controller: ControllerOptions = field(default_factory=ControllerOptions)
 
     def __post_init__(self):
         if not self.frequency_scale > 0:
@@ -721,11 +767,17 @@ class LPVGridController:
     the :class:`control.StateSpace`.  With an exact rate identity the rate is a
     function of ``p`` and need not be given; with rate bounds (vertices) the
     controller does not depend on ``p_dot`` when ``S`` or ``R`` is constant.
+
+    With a ``theta_table`` (:class:`ControllerOptions` ``method="central"``) the
+    transformed controller variables ``Theta^(p)`` are interpolated multilinearly
+    in a table of analytic centres and ``matrices(p)`` is the inverse change of
+    variables only (no LMI solve at ``p``).
     """
 
-    def __init__(self, ctx, Rk, Sk, gamma):
+    def __init__(self, ctx, Rk, Sk, gamma, theta_table=None):
         self._ctx, self.gamma = ctx, float(gamma)
         self.Rk, self.Sk = Rk, Sk
+        self.theta_table = theta_table
         pb = ctx.problem
         n = ctx.n
         self.order = n
@@ -754,6 +806,34 @@ class LPVGridController:
             for c in rates.identity_components:
                 v[c] = f[c]
         return v
+
+    @property
+    def method(self) -> str:
+        """``"central"`` (interpolated analytic centres) or ``"explicit"`` (projection formula at each ``p``)."""
+        return "explicit" if self.theta_table is None else "central"
+
+    def _certificate_at(self, p, p_dot=None):
+        """``(pt, R, S, R_dot, S_dot)`` at ``p`` (scaled plant without projections, rate of ``_rate``)."""
+        ctx = self._ctx
+        pt = ctx.point(p, projections=False)
+        v = self._rate(p, p_dot) / ctx.sc.omega
+        R, S = np.tensordot(pt.phi, self.Rk, 1), np.tensordot(pt.psi, self.Sk, 1)
+        dR = np.tensordot(pt.dphi @ v, self.Rk, 1)
+        dS = np.tensordot(pt.dpsi @ v, self.Sk, 1)
+        return pt, R, S, dR, dS
+
+    def vertex_lmis(self, p):
+        """``([Psi_v], Gam, Lam)``: the congruence-form closed-loop LMI at ``p`` for every rate vertex ``v``.
+
+        ``Psi_v + Gam Theta^ Lam + (Gam Theta^ Lam)^T < 0`` at every ``v`` is the
+        closed-loop bounded-real inequality with ``X_cl(p)`` along every admissible rate.
+        """
+        vertices = self._ctx.problem.rates.derivative_vertices(np.asarray(p, float), self._ctx.depends)
+        psis = []
+        for v in vertices:
+            Psi, Gam, Lam, *_ = self.transformed_lmi(p, v)
+            psis.append(Psi)
+        return psis, Gam, Lam
 
     def transformed_lmi(self, p, p_dot=None):
         """``(Psi, Gam, Lam, pt, R, S, R_dot, S_dot)``: the congruence-form closed-loop LMI at ``p`` (scaled)."""
@@ -799,6 +879,9 @@ class LPVGridController:
             If no controller satisfying the closed-loop LMI is found at ``p``
             (``p`` outside the region where the certificate holds).
         """
+        if self.theta_table is not None:
+            pt, R, S, dR, dS = self._certificate_at(p, p_dot)
+            return self._from_theta(self.theta_table.at(p), pt, R, S, dR, dS)
         Psi, Gam, Lam, pt, R, S, dR, dS = self.transformed_lmi(p, p_dot)
         vertices = self._ctx.problem.rates.derivative_vertices(np.asarray(p, float), self._ctx.depends)
         if p_dot is not None or len(vertices) == 1:
@@ -867,7 +950,17 @@ class LPVGridController:
         """Largest eigenvalue of the transformed closed-loop LMI at ``(p, p_dot)`` for the controller at ``p``.
 
         Negative means the closed-loop Lyapunov inequality with ``X_cl(p)`` holds there.
+        For the central method without ``p_dot``: the largest over all rate vertices.
         """
+        if self.theta_table is not None:
+            Th = self.theta_table.at(p)
+            if p_dot is not None:
+                Psi, Gam, Lam, *_ = self.transformed_lmi(p, p_dot)
+                psis = [Psi]
+            else:
+                psis, Gam, Lam = self.vertex_lmis(p)
+            G = Gam @ Th @ Lam
+            return max(float(np.linalg.eigvalsh(_sym(Psi + G + G.T)).max()) for Psi in psis)
         Psi, Gam, Lam, pt, R, S, dR, dS = self.transformed_lmi(p, p_dot)
         vertices = self._ctx.problem.rates.derivative_vertices(np.asarray(p, float), self._ctx.depends)
         if p_dot is None and len(vertices) > 1:
@@ -927,20 +1020,49 @@ class TabulatedController:
 
     def matrices(self, p):
         """``(A_K, B_K, C_K, D_K)`` interpolated at ``p``."""
-        idx, wts = [], []
-        for a, v in zip(self.axes, np.asarray(p, float)):
-            v = min(max(v, a[0]), a[-1])
-            i = int(min(max(np.searchsorted(a, v) - 1, 0), len(a) - 2))
-            w = (v - a[i]) / (a[i + 1] - a[i])
-            idx.append(i)
-            wts.append(w)
-        M = 0.0
-        for corner in itertools.product((0, 1), repeat=len(idx)):
-            w = np.prod([wt if c else 1 - wt for wt, c in zip(wts, corner)])
-            if w:
-                M = M + w * self.values[tuple(i + c for i, c in zip(idx, corner))]
+        M = _multilinear(self.axes, self.values, p)
         k = self.order
         return M[:k, :k], M[:k, k:], M[k:, :k], M[k:, k:]
+
+
+def _multilinear(axes, values, p):
+    """Multilinear interpolation of ``values[i1, ..., iK]`` (matrices) on the tensor grid ``axes`` at ``p`` (clamped)."""
+    idx, wts = [], []
+    for a, v in zip(axes, np.asarray(p, float)):
+        v = min(max(v, a[0]), a[-1])
+        i = int(min(max(np.searchsorted(a, v) - 1, 0), len(a) - 2))
+        idx.append(i)
+        wts.append((v - a[i]) / (a[i + 1] - a[i]))
+    M = 0.0
+    for corner in itertools.product((0, 1), repeat=len(idx)):
+        w = np.prod([wt if c else 1 - wt for wt, c in zip(wts, corner)])
+        if w:
+            M = M + w * values[tuple(i + c for i, c in zip(idx, corner))]
+    return M
+
+
+class ThetaTable:
+    """Analytic centres ``Theta^*(p)`` (scaled coordinates) on a tensor grid, interpolated multilinearly.
+
+    Attributes
+    ----------
+    axes : list of ndarray
+        Node coordinates per parameter.
+    values : ndarray
+        ``Theta^*`` at the nodes, shape ``(len(axes[0]), ..., rows, cols)``.
+    """
+
+    def __init__(self, axes, values):
+        self.axes = [np.asarray(a, float) for a in axes]
+        self.values = np.asarray(values, float)
+
+    def at(self, p) -> np.ndarray:
+        """``Theta^(p)`` interpolated (``p`` clamped to the table)."""
+        return _multilinear(self.axes, self.values, p)
+
+    @property
+    def n_nodes(self) -> int:
+        return int(np.prod([len(a) for a in self.axes]))
 
 
 # --------------------------------------------------------------------------- synthesis
@@ -966,7 +1088,11 @@ class LPVGridResult:
     history : list of dict
         One record per refinement round: design points, gamma_min, margin, failed checks, times.
     info : dict
-        Scalings, solver statuses, timings.
+        Scalings, solver statuses, timings (``controller_history``: rounds of the central controller table).
+    controller_check : CertificateReport or None
+        Central controller: the closed-loop LMI of the reconstructed (interpolated)
+        controller, largest over the rate vertices, at the check points; None for
+        the explicit method (there it holds at every ``p`` where ``matrices`` succeeds).
     """
 
     gamma: float
@@ -978,6 +1104,7 @@ class LPVGridResult:
     check: CertificateReport
     history: list
     info: dict
+    controller_check: CertificateReport | None = None
     _ctx: object = None
 
 
@@ -1061,6 +1188,190 @@ def _add_points(design, report, max_added, box):
     return np.vstack([design] + [np.atleast_2d(q) for q in new]) if new else design
 
 
+# --------------------------------------------------------------------------- central controller
+def _commutation(r, c):
+    """Permutation ``T`` with ``vec(X^T) = T vec(X)`` (column-major ``vec``, ``X`` of shape ``(r, c)``)."""
+    T = np.zeros((r * c, r * c))
+    i, j = np.meshgrid(np.arange(r), np.arange(c), indexing="ij")
+    T[(i * c + j).ravel(), (j * r + i).ravel()] = 1.0
+    return T
+
+
+def _central_newton(psis, Gam, Lam, weight, start, *, tol=1e-13, max_iter=60):
+    """Analytic centre ``argmin weight/2 ||Th||_F^2 - sum_v log det(-(Psi_v + Gam Th Lam + (Gam Th Lam)^T))``
+    by damped Newton from a strictly feasible ``start``.
+
+    Gradient ``weight Th + 2 sum_v Gam^T Z_v Lam^T`` with ``Z_v = (-L_v)^-1``; Hessian
+    ``weight I + 2 sum_v (Q_v (x) P_v + T^T (U_v^T (x) U_v))`` with ``P = Gam^T Z Gam``,
+    ``Q = Lam Z Lam^T``, ``U = Lam Z Gam`` and ``T`` the commutation matrix.  The
+    objective is self-concordant: step ``1 / (1 + lambda)`` in the damped phase
+    (``lambda`` the Newton decrement), full steps near the centre, backtracking
+    to stay strictly feasible.  Hand-written: no library solves this small
+    barrier problem warm-started in about a millisecond (the cold start uses
+    cvxpy, :func:`_central_sdp`).
+
+    Returns ``(Theta, max_eig)``; ``(None, inf)`` if ``start`` is infeasible or Newton stalls.
+    """
+    r, c = Gam.shape[1], Lam.shape[0]
+    T = _commutation(r, c)
+    eye = np.eye(r * c)
+
+    def parts(Th):
+        G = Gam @ Th @ Lam
+        f, g, H = 0.5 * weight * float(np.sum(Th * Th)), weight * Th, weight * eye
+        lmax = -np.inf
+        for Psi in psis:
+            L = _sym(Psi) + G + G.T
+            try:
+                C = np.linalg.cholesky(-L)
+            except np.linalg.LinAlgError:
+                return np.inf, None, None, np.inf
+            f -= 2.0 * float(np.sum(np.log(np.diag(C))))
+            Ci = np.linalg.inv(C)
+            Z = Ci.T @ Ci
+            ZL, ZG = Z @ Lam.T, Z @ Gam
+            g = g + 2.0 * (Gam.T @ ZL)
+            P, Q, U = Gam.T @ ZG, Lam @ ZL, Lam @ ZG
+            Hb = np.kron(Q, P) + T.T @ np.kron(U.T, U)
+            H = H + Hb + Hb.T
+            lmax = max(lmax, -1.0 / float(np.linalg.eigvalsh(Z).max()))
+        return f, g, H, lmax
+
+    Th = np.asarray(start, float).copy()
+    f, g, H, lmax = parts(Th)
+    if g is None:
+        return None, np.inf
+    for _ in range(max_iter):
+        gv = g.ravel(order="F")
+        try:
+            dv = -np.linalg.solve(H, gv)
+        except np.linalg.LinAlgError:
+            return None, np.inf
+        lam2 = float(-gv @ dv)
+        if lam2 < tol:
+            return Th, lmax
+        D = dv.reshape((r, c), order="F")
+        step = 1.0 if lam2 < 0.0625 else 1.0 / (1.0 + np.sqrt(lam2))
+        while True:
+            f1, g1, H1, l1 = parts(Th + step * D)
+            if g1 is not None and f1 <= f - 0.25 * step * lam2 + 1e-14 * abs(f):
+                break
+            step *= 0.5
+            if step < 1e-10:
+                return (Th, lmax) if lam2 < 1e-8 else (None, np.inf)
+        Th, f, g, H, lmax = Th + step * D, f1, g1, H1, l1
+    return (Th, lmax) if lam2 < 1e-8 else (None, np.inf)
+
+
+def _central_sdp(psis, Gam, Lam, weight, solver):
+    """Cold start of :func:`_central_newton`: the same analytic centre as a cvxpy problem (log_det)."""
+    Th = cp.Variable((Gam.shape[1], Lam.shape[0]), name="theta_hat")
+    G = Gam @ Th @ Lam
+    obj = 0.5 * weight * cp.sum_squares(Th)
+    for Psi in psis:
+        X = -(_sym(Psi) + G + G.T)
+        obj = obj - cp.log_det(0.5 * (X + X.T))
+    st = _solve(cp.Problem(cp.Minimize(obj)), solver)
+    return (None if Th.value is None else np.asarray(Th.value)), st
+
+
+def _closed_loop_check(K, points) -> CertificateReport:
+    """Largest eigenvalue of the closed-loop LMI of ``K`` (all rate vertices) at ``points``."""
+    vals = np.array([K.closed_loop_lmi_max_eig(p) for p in points])
+    i = int(np.argmax(vals))
+    return CertificateReport(points=np.asarray(points), max_eig=vals, ok=bool(np.all(vals < 0)),
+                             n_failed=int(np.sum(vals >= 0)), worst=float(vals[i]), worst_point=np.asarray(points[i]))
+
+
+def _central_table(base, axes, solved, weight, solver):
+    """Analytic centres at every node of the tensor grid ``axes`` (``solved``: cache keyed by the node).
+
+    Nodes are visited in C order; each is warm-started from a linear extrapolation
+    of already solved neighbours (then from the neighbour itself), else cold-started
+    by :func:`_central_sdp`.  Returns the :class:`ThetaTable` and the number of cold starts.
+    """
+    sizes = [len(a) for a in axes]
+    values, cold = {}, 0
+    for I in itertools.product(*[range(k) for k in sizes]):
+        p = np.array([a[i] for a, i in zip(axes, I)])
+        key = tuple(np.round(p, 12))
+        if key in solved:
+            values[I] = solved[key]
+            continue
+        psis, Gam, Lam = base.vertex_lmis(p)
+        starts = []
+        for ax in reversed(range(len(I))):
+            if I[ax] >= 1:
+                J1 = I[:ax] + (I[ax] - 1,) + I[ax + 1:]
+                if I[ax] >= 2:
+                    J2 = I[:ax] + (I[ax] - 2,) + I[ax + 1:]
+                    a = axes[ax]
+                    s_ = (a[I[ax]] - a[J1[ax]]) / (a[J1[ax]] - a[J2[ax]])
+                    starts.append(values[J1] + s_ * (values[J1] - values[J2]))
+                starts.append(values[J1])
+        Th = None
+        for st in starts:
+            Th, _ = _central_newton(psis, Gam, Lam, weight, st)
+            if Th is not None:
+                break
+        if Th is None:
+            cold += 1
+            Th0, status = _central_sdp(psis, Gam, Lam, weight, solver)
+            if Th0 is not None:
+                Th, _ = _central_newton(psis, Gam, Lam, weight, Th0)
+            if Th is None:
+                raise VerificationError(
+                    f"lpv_grid_synthesis: no controller satisfies the closed-loop LMI at the table node "
+                    f"p = {np.round(p, 6).tolist()} (cold start status {status}); the certificate does not hold "
+                    "there: refine the design grid or use a larger gamma_backoff")
+        values[I] = solved[key] = Th
+    arr = np.array([values[I] for I in itertools.product(*[range(k) for k in sizes])])
+    return ThetaTable(axes, arr.reshape(tuple(sizes) + arr.shape[1:])), cold
+
+
+def _central_controller(ctx, Rk, Sk, gamma, checks, opt):
+    """Central controller (:class:`ControllerOptions`): table of analytic centres, closed-loop LMI of the
+    interpolated controller checked at ``checks``, table cells holding failures split.
+
+    Returns ``(controller, report, history)``.
+    """
+    co = opt.controller
+    pb = ctx.problem
+    if not (pb.R_basis.depends_on == () or pb.S_basis.depends_on == ()):
+        if pb.rates.kind == "bounds" or pb.rates.include_frozen:
+            raise ConfigError("ControllerOptions: method 'central' with several rate vertices needs R or S "
+                              "constant (otherwise the controller depends on p_dot); use method 'explicit'")
+    box = pb.box
+    sizes = co.table or (9,) * box.n_parameters
+    if len(sizes) != box.n_parameters:
+        raise ConfigError(f"ControllerOptions: table has {len(sizes)} sizes for {box.n_parameters} parameters")
+    axes = [np.linspace(lo, hi, int(k)) for lo, hi, k in zip(box.lower, box.upper, sizes)]
+    base = LPVGridController(ctx, Rk, Sk, gamma)
+    solved, history = {}, []
+    for it in range(co.max_refinements + 1):
+        t0 = time.perf_counter()
+        table, cold = _central_table(base, axes, solved, co.weight, opt.solver)
+        t_table = time.perf_counter() - t0
+        K = LPVGridController(ctx, Rk, Sk, gamma, table)
+        t0 = time.perf_counter()
+        report = _closed_loop_check(K, checks)
+        history.append(dict(table=[len(a) for a in axes], nodes=table.n_nodes, cold_starts=cold,
+                            check_points=len(checks), check_failed=report.n_failed, check_worst=report.worst,
+                            theta_norm_max=float(np.sqrt(np.max(np.sum(table.values ** 2, axis=(-2, -1))))),
+                            time_table=t_table, time_check=time.perf_counter() - t0))
+        if report.ok or it == co.max_refinements:
+            break
+        # split every table interval that holds a failing check point (tensor refinement)
+        bad = report.points[report.max_eig >= 0]
+        new_axes = []
+        for ax, a in enumerate(axes):
+            i = np.clip(np.searchsorted(a, bad[:, ax]) - 1, 0, len(a) - 2)
+            mids = 0.5 * (a[np.unique(i)] + a[np.unique(i) + 1])
+            new_axes.append(np.unique(np.concatenate([a, mids])))
+        axes = new_axes
+    return K, report, history
+
+
 def lpv_grid_synthesis(problem: LPVGridProblem, options: LPVGridOptions | None = None) -> LPVGridResult:
     """Gridded LPV H-infinity synthesis with parameter-dependent Lyapunov matrices (module docstring).
 
@@ -1106,12 +1417,17 @@ def lpv_grid_synthesis(problem: LPVGridProblem, options: LPVGridOptions | None =
         if report.ok or problem.given_grid is not None or it == opt.max_refinements:
             break
         design = _add_points(design, report, opt.max_added, box)
-    controller = LPVGridController(ctx, Rk, Sk, g1)
+    if opt.controller.method == "central":
+        controller, controller_check, controller_history = _central_controller(ctx, Rk, Sk, g1, checks, opt)
+    else:
+        controller, controller_check, controller_history = LPVGridController(ctx, Rk, Sk, g1), None, []
     info = dict(state_scaling=ctx.sc.t, u_scaling=ctx.sc.su, y_scaling=ctx.sc.sy, frequency_scale=ctx.sc.omega,
                 rate_model=problem.rates.kind, R_basis=problem.R_basis.labels(box.names),
-                S_basis=problem.S_basis.labels(box.names), time_total=time.perf_counter() - t_start)
+                S_basis=problem.S_basis.labels(box.names), controller_method=opt.controller.method,
+                controller_history=controller_history, time_total=time.perf_counter() - t_start)
     return LPVGridResult(gamma=g1, gamma_min=gmin, controller=controller, design_points=np.asarray(design),
-                         R_coefficients=Rk, S_coefficients=Sk, check=report, history=history, info=info, _ctx=ctx)
+                         R_coefficients=Rk, S_coefficients=Sk, check=report, history=history, info=info,
+                         controller_check=controller_check, _ctx=ctx)
 
 
 # --------------------------------------------------------------------------- frozen verification
