@@ -157,8 +157,9 @@ designs:
       impulse:   {disturbance: impulse, amplitude: 1.0, t_final: 10.0}  # N s, applied at t = 0
     integration: {method: trapezoidal, iteration: newton, dt: 1.0e-3}
   rtac_lpv:                # beyond the thesis (issue 13): gridded LPV synthesis with parameter-dependent
-                           # Lyapunov matrices (lmicontrol.synthesis.lpv_grid); plant, weights, noise channels
-                           # and box are those of rtac_gs (designs/rtac_gs, rtac/gs_parameter_bounds)
+                           # Lyapunov matrices (lmicontrol.synthesis.lpv_grid, lmicontrol.cases.rtac_lpv)
+    plant_from: rtac_gs    # weights, noise channels, nonlinear runs and integrator of this design;
+                           # box rtac/gs_parameter_bounds
     rate_model: identity   # identity: p1_dot = -p2 exactly (docs/assumptions.md), p2_dot unbounded;
                            # bounds: |p1_dot| <= rate_bounds/p1, |p2_dot| <= rate_bounds/p2; none: constant R, S
     include_frozen: false  # also impose the LMIs at p_dot = 0 (certifies the frozen closed loops too)
@@ -172,17 +173,24 @@ designs:
       max_refinements: 8
       max_added: 30        # worst failing check points added per refinement round
       frequency_scale: 10.0  # s -> s/10 (cart mode 11.3 rad/s), as for rtac_gs
-      rs_bound: 1.0e+4
+      rs_bound: 30.0       # R(p_i), S <= 30 I (scaled): same gamma as 1e4 (measured, benchmarks/lpv_grid_results.md)
+                           # but a well-conditioned certificate; with 1e4 the controller has poles ~2e4 rad/s
       gamma_backoff: 0.01
       margin_cap: 1.0e-2
+    controller:            # lmicontrol.synthesis.lpv_grid.ControllerOptions
+      method: central      # analytic centres of the closed-loop LMI, tabulated and interpolated in Theta^
+                           # (explicit: projection formula, high gain here since D12 = 0)
+      weight: 1.0e-2       # weight of ||Theta^||_F^2 in the analytic centre
+      table: [10, 9]       # initial table nodes (p1, p2); cells holding failing check points are split
+      max_refinements: 3
     check:                 # certificate check (numpy eigenvalues) and frozen closed-loop check
       grid: [41, 41]
       random_points: 8000
       seed: 13
       frozen_grid: [10, 9]     # includes p2 = 0 (the constant trajectories under the identity)
       frozen_random: 100
-    simulation_table: [46, 81]   # controller tabulated on this grid of the box for the nonlinear runs
-                                 # (multilinear interpolation; closed-loop LMI re-checked at random points)
+    simulation:
+      lmi_stride: 10       # closed-loop LMI of the controller evaluated at every 10th sample of each run
     lower_bound_grid: [10, 9]    # frozen LTI optimum (hinfsyn_lmi) on this grid: the physical limit
     rate_sweep:            # figure extra_rtac_lpv_rates: gamma against nu2 (generic bounds)
       nu2: [2.0, 5.0, 20.0, 100.0, 200.0]

@@ -120,9 +120,10 @@ properties:
     properties:
       rtac_lpv:
         type: object
-        required: [rate_model, include_frozen, rate_bounds, bases, synthesis, check, simulation_table,
-                   lower_bound_grid, rate_sweep]
+        required: [plant_from, rate_model, include_frozen, rate_bounds, bases, synthesis, controller, check,
+                   simulation, lower_bound_grid, rate_sweep]
         properties:
+          plant_from: {type: string}
           rate_model: {enum: [identity, bounds, none]}
           include_frozen: {type: boolean}
           rate_bounds:
@@ -161,7 +162,21 @@ properties:
               frozen_grid: {type: array, items: {type: integer, minimum: 1}, minItems: 2, maxItems: 2}
               frozen_random: {type: integer, minimum: 0}
             additionalProperties: false
-          simulation_table: {type: array, items: {type: integer, minimum: 2}, minItems: 2, maxItems: 2}
+          controller:
+            type: object
+            required: [method, weight, table, max_refinements]
+            properties:
+              method: {enum: [central, explicit]}
+              weight: {$ref: "#/$defs/positive"}
+              table: {type: array, items: {type: integer, minimum: 2}, minItems: 2, maxItems: 2}
+              max_refinements: {type: integer, minimum: 0}
+            additionalProperties: false
+          simulation:
+            type: object
+            required: [lmi_stride]
+            properties:
+              lmi_stride: {type: integer, minimum: 1}
+            additionalProperties: false
           lower_bound_grid: {type: array, items: {type: integer, minimum: 1}, minItems: 2, maxItems: 2}
           rate_sweep:
             type: object

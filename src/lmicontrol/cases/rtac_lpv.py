@@ -1,0 +1,301 @@
+"""RTAC gridded LPV design ``rtac_lpv`` (issue 13): problem, design and verification, frozen lower bound,
+gamma against the rate bound, nonlinear runs.
+
+Everything is read from config ``designs/<design_id>`` (default ``rtac_lpv``); the
+plant, weights, noise channels, nonlinear runs and integrator are those of the
+design named by its ``plant_from`` key (``rtac_gs``, section 6.4), the box that of
+``rtac/gs_parameter_bounds`` (Table 6.2).  The generalized plant is
+:func:`lmicontrol.lpv_plants.rtac_lft_plant` frozen exactly at each ``p`` (the LFT
+is an exact realization of (6.2.3) with the weights).
+
+Scheduling parameters ``p1 = cos theta``, ``p2 = theta_dot sin theta`` (section
+6.2), so ``p1_dot = -theta_dot sin theta = -p2`` exactly (docs/assumptions.md):
+a Lyapunov matrix that depends on ``p1`` only has a known derivative and ``p2``
+may vary arbitrarily fast.
+
+Public functions: :func:`problem`, :func:`options`, :func:`design`,
+:func:`frozen_lower_bound`, :func:`rate_sweep`, :func:`simulate`,
+:func:`p1_rate`.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..analysis.responses import settling_time
+from ..errors import ConfigError, LmiControlError
+from ..lft import close_constant_feedback
+from ..lpv_plants import rtac_lft_plant
+from ..models import RTAC, RTACParameters
+from ..simulation import ScheduledController, simulate_closed_loop
+from ..synthesis.lpv_grid import (ControllerOptions, LPVGridOptions, LPVGridProblem, LPVGridResult, PolynomialBasis,
+                                  RateModel, check_points, frozen_lti_bound, lpv_grid_synthesis, tensor_grid,
+                                  verify_frozen_controllers)
+from ..weights import weight_from_spec
+
+__all__ = ["p1_rate", "problem", "options", "design", "RTACLPVDesign", "frozen_lower_bound", "rate_sweep",
+           "simulate"]
+
+
+def p1_rate(p):
+    """Exact kinematic identity of the RTAC scheduling parameters: ``p1_dot = -p2`` (``p2_dot`` unknown, NaN)."""
+    return np.array([-p[1], np.nan])
+
+
+def _spec(config, design_id):
+    try:
+        spec = config["designs"][design_id]
+    except KeyError as exc:
+        raise ConfigError(f"config has no designs/{design_id}") from exc
+    base = spec["plant_from"]
+    if base not in config["designs"]:
+        raise ConfigError(f"designs/{design_id}/plant_from names {base!r}, which is not a design")
+    return spec, config["designs"][base]
+
+
+def problem(config: dict, design_id: str = "rtac_lpv", rate_model: str | None = None,
+            nu2: float | None = None) -> LPVGridProblem:
+    """The gridded LPV problem of ``designs/<design_id>``.
+
+    Parameters
+    ----------
+    config : dict
+        Full configuration (``rtac/parameters``, ``rtac/gs_parameter_bounds``, the
+        ``plant_from`` design's weights and noise, ``designs/<design_id>``).
+    rate_model : {"identity", "bounds", "none"}, optional
+        Overrides ``rate_model`` (identity: ``p1_dot = -p2``; bounds: ``|p_dot_i| <= rate_bounds``;
+        none: constant ``R``, ``S``).
+    nu2 : float, optional
+        With ``"bounds"``: ``|p2_dot| <= nu2`` instead of ``rate_bounds/p2``.
+    """
+    spec, base = _spec(config, design_id)
+    bounds = config["rtac"]["gs_parameter_bounds"]
+    weights = {k: weight_from_spec(v, k) for k, v in base["weights"].items()}
+    w3_inverse, wn = weights["W3"].inverse(), weights["Wn"]
+    if len(wn.num) != 1 or len(wn.den) != 1:
+        raise ConfigError(f"designs/{spec['plant_from']}/weights/Wn must be a static gain (section 6.4.1)")
+    plant = rtac_lft_plant(RTACParameters.from_config(config["rtac"]["parameters"]),
+                           p1_bounds=bounds["p1"], p2_bounds=bounds["p2"],
+                           w3_inverse_num=list(w3_inverse.num), w3_inverse_den=list(w3_inverse.den),
+                           wn_inverse=wn.den[0] / wn.num[0], noise=base["noise"])
+    lft = plant.lft
+    box = lft.box
+    kind = rate_model or spec["rate_model"]
+    if kind not in ("identity", "bounds", "none"):
+        raise ConfigError(f"designs/{design_id}/rate_model must be identity, bounds or none, not {kind!r}")
+    bases = spec["bases"][kind]
+    R_basis = PolynomialBasis.from_degrees(box.names, bases["R"])
+    S_basis = PolynomialBasis.from_degrees(box.names, bases["S"])
+    rb = spec["rate_bounds"]
+    if kind == "identity":
+        rates = RateModel(identity=p1_rate, identity_components=(0,), include_frozen=bool(spec["include_frozen"]),
+                          description="p1_dot = -p2 exactly (p1 = cos theta, p2 = theta_dot sin theta); "
+                                      "p2_dot unbounded" + ("; also p_dot = 0" if spec["include_frozen"] else ""))
+    elif kind == "bounds":
+        nu = (float(rb["p1"]), float(rb["p2"] if nu2 is None else nu2))
+        rates = RateModel(bounds=nu, description=f"|p1_dot| <= {nu[0]:g}, |p2_dot| <= {nu[1]:g}")
+    else:
+        rates = RateModel(description="no rate information (constant R, S)")
+    A, B, C, D = (np.asarray(M, float) for M in (lft.plant.A, lft.plant.B, lft.plant.C, lft.plant.D))
+    r = lft.r
+    keep_in, keep_out = list(range(r, B.shape[1])), list(range(r, C.shape[0]))
+    loop = list(range(r))
+
+    def frozen(p):
+        """Frozen generalized plant ``F_u(P, Theta(p))`` as ``(A, B, C, D)`` (exact, matrix level)."""
+        return close_constant_feedback(A, B, C, D, loop, loop, lft.theta(p), keep_in, keep_out)
+
+    return LPVGridProblem(plant=frozen, box=box, nmeas=plant.nmeas, ncon=plant.ncon,
+                          R_basis=R_basis, S_basis=S_basis, rates=rates)
+
+
+def options(config: dict, design_id: str = "rtac_lpv") -> LPVGridOptions:
+    """:class:`~lmicontrol.synthesis.lpv_grid.LPVGridOptions` from ``designs/<design_id>`` (synthesis, check, controller)."""
+    spec, _ = _spec(config, design_id)
+    o, chk, co = spec["synthesis"], spec["check"], spec["controller"]
+    return LPVGridOptions(grid=tuple(o["grid"]), check_grid=tuple(chk["grid"]),
+                          check_random=int(chk["random_points"]), seed=int(chk["seed"]),
+                          max_refinements=int(o["max_refinements"]), max_added=int(o["max_added"]),
+                          frequency_scale=float(o["frequency_scale"]), rs_bound=float(o["rs_bound"]),
+                          gamma_backoff=float(o["gamma_backoff"]), margin_cap=float(o["margin_cap"]),
+                          controller=ControllerOptions(method=co["method"], weight=float(co["weight"]),
+                                                       table=tuple(co["table"]),
+                                                       max_refinements=int(co["max_refinements"])))
+
+
+@dataclass
+class RTACLPVDesign:
+    """Result of :func:`design`.
+
+    Attributes
+    ----------
+    result : LPVGridResult
+        Certificate, controller and its checks.
+    problem : LPVGridProblem
+    options : LPVGridOptions
+    frozen : dict
+        :func:`~lmicontrol.synthesis.lpv_grid.verify_frozen_controllers` on the frozen check points.
+    frozen_admissible : dict or None
+        The same on the admissible constant points only (``p_dot = 0`` allowed by the rate model:
+        with the identity and without ``include_frozen`` only ``p2 = 0``).
+    summary : dict
+        The numbers for ``results/summary.json``.
+    """
+
+    result: LPVGridResult
+    problem: LPVGridProblem
+    options: LPVGridOptions
+    frozen: dict
+    frozen_admissible: dict | None
+    summary: dict
+
+
+def design(config: dict, design_id: str = "rtac_lpv") -> RTACLPVDesign:
+    """Synthesis, controller reconstruction and verification of ``designs/<design_id>``.
+
+    The certificate is re-checked at the dense + random check points (inside
+    :func:`~lmicontrol.synthesis.lpv_grid.lpv_grid_synthesis`), the closed-loop
+    LMI of the reconstructed controller at the same points, and the frozen closed
+    loops (stability, AB13DD norm and a second method) at the frozen check points.
+    """
+    spec, _ = _spec(config, design_id)
+    t0 = time.perf_counter()
+    pb, opts = problem(config, design_id), options(config, design_id)
+    result = lpv_grid_synthesis(pb, opts)
+    t_syn = time.perf_counter() - t0
+    chk = spec["check"]
+    fpts = check_points(pb.box, chk["frozen_grid"], int(chk["frozen_random"]), int(chk["seed"]) + 1)
+    frozen = verify_frozen_controllers(result, fpts)
+    rates = pb.rates
+    adm = np.array([rates.identity is None or rates.include_frozen or p[1] == 0 for p in fpts])
+    frozen_adm = verify_frozen_controllers(result, fpts[adm]) if adm.any() else None
+    t_all = time.perf_counter() - t0
+    cc = result.controller_check
+    summary = dict(
+        gamma=result.gamma, gamma_min=result.gamma_min, rate_model=rates.description,
+        design_grid_points=int(len(result.design_points)), check_points=int(len(result.check.points)),
+        certificate_ok=result.check.ok, certificate_worst_eig=result.check.worst,
+        controller_method=result.controller.method,
+        controller_lmi_ok=None if cc is None else cc.ok, controller_lmi_worst_eig=None if cc is None else cc.worst,
+        controller_table=None if cc is None else result.info["controller_history"][-1]["table"],
+        frozen_points=frozen["n_points"], frozen_all_stable=frozen["all_stable"],
+        frozen_worst_norm=frozen["worst_norm"], frozen_above_gamma=frozen["n_above_gamma"],
+        frozen_closed_loop_lmi_worst=frozen["closed_loop_lmi_worst"],
+        frozen_admissible_points=int(adm.sum()),
+        frozen_admissible_worst_norm=frozen_adm["worst_norm"] if frozen_adm else None,
+        frozen_admissible_all_stable=frozen_adm["all_stable"] if frozen_adm else None,
+        order=result.controller.order, R_basis=result.info["R_basis"], S_basis=result.info["S_basis"],
+        time_synthesis=t_syn, time_total=t_all)
+    return RTACLPVDesign(result=result, problem=pb, options=opts, frozen=frozen, frozen_admissible=frozen_adm,
+                         summary=summary)
+
+
+def frozen_lower_bound(config: dict, design_id: str = "rtac_lpv") -> dict:
+    """Largest frozen LTI-optimal gamma over ``designs/<design_id>/lower_bound_grid`` (the physical limit).
+
+    :func:`~lmicontrol.synthesis.lpv_grid.frozen_lti_bound` (``hinfsyn_lmi`` per point,
+    time scaled by ``synthesis/frequency_scale``); ``bound`` is the maximum over the
+    admissible constant points (``p2 = 0`` under the identity), ``bound_all`` over all.
+    """
+    spec, _ = _spec(config, design_id)
+    pb = problem(config, design_id)
+    pts = tensor_grid(pb.box, spec["lower_bound_grid"])
+    return frozen_lti_bound(pb, pts, frequency_scale=float(spec["synthesis"]["frequency_scale"]))
+
+
+def rate_sweep(config: dict, design_id: str = "rtac_lpv", nu2_values=None) -> list:
+    """``gamma`` against ``nu2`` for generic bounds ``|p1_dot| <= rate_bounds/p1``, ``|p2_dot| <= nu2``.
+
+    Each point is a refined design on the ``rate_sweep`` grids (certificate only,
+    no controller); an infeasible point is reported with ``gamma = inf``.
+    """
+    spec, _ = _spec(config, design_id)
+    sw = spec["rate_sweep"]
+    nu2_values = sw["nu2"] if nu2_values is None else nu2_values
+    base = options(config, design_id)
+    opts = LPVGridOptions(**{**base.__dict__, "grid": tuple(sw["grid"]), "max_refinements": int(sw["max_refinements"]),
+                             "check_grid": tuple(sw["check_grid"]), "check_random": int(sw["check_random"]),
+                             "controller": ControllerOptions(method="explicit")})
+    out = []
+    for nu2 in nu2_values:
+        pb = problem(config, design_id, "bounds", nu2)
+        t0 = time.perf_counter()
+        try:
+            res = lpv_grid_synthesis(pb, opts)
+            out.append(dict(nu2=float(nu2), gamma=res.gamma, certified=res.check.ok,
+                            design_points=len(res.design_points), check_points=len(res.check.points),
+                            time=time.perf_counter() - t0))
+        except LmiControlError as exc:
+            out.append(dict(nu2=float(nu2), gamma=float("inf"), certified=False, error=type(exc).__name__,
+                            time=time.perf_counter() - t0))
+    return out
+
+
+def simulate(config: dict, controller, run: str, design_id: str = "rtac_lpv"):
+    """Nonlinear RTAC run ``designs/<plant_from>/simulations/<run>`` (Figures 6.11-6.15) with the LPV controller.
+
+    ``controller.matrices(p) -> (A_K, B_K, C_K, D_K)`` (positive feedback ``u = K y``)
+    is scheduled by the measured ``p(x) = [cos theta, theta_dot sin theta]``,
+    saturated to the box, as in ``workflow/scripts/rtac_gs_simulation.py``.  If the
+    controller has ``closed_loop_lmi_max_eig`` (an
+    :class:`~lmicontrol.synthesis.lpv_grid.LPVGridController`), its closed-loop LMI is
+    evaluated along the run (every ``simulation/lmi_stride``-th sample inside the box).
+
+    Returns ``(SimulationResult, metrics)``; metrics: peaks of ``theta`` (deg), ``z`` (cm)
+    and the torque, the ranges of ``p``, whether the run stayed in the box (and when it
+    first left it), the impulse settling time and the worst closed-loop LMI eigenvalue.
+    """
+    spec, base = _spec(config, design_id)
+    runspec, integ = base["simulations"][run], base["integration"]
+    model = RTAC(RTACParameters.from_config(config["rtac"]["parameters"]))
+    bounds = config["rtac"]["gs_parameter_bounds"]
+    lo = np.array([bounds["p1"][0], bounds["p2"][0]], float)
+    hi = np.array([bounds["p1"][1], bounds["p2"][1]], float)
+    x0 = np.zeros(4)
+    if runspec["disturbance"] == "sine":
+        amp, om = float(runspec["amplitude"]), float(runspec["omega"])
+
+        def disturbance(t):
+            return amp * np.sin(om * t)
+    elif runspec["disturbance"] == "impulse":
+        # an impulse of force on the cart makes the velocities jump: E(p1) [dtheta; dz]^+ = [0; impulse]
+        E, _, _ = model.descriptor_matrices(np.cos(x0[0]), 0.0)
+        x0[2:] = np.linalg.solve(E[2:, 2:], [0.0, runspec["amplitude"]])
+
+        def disturbance(t):
+            return 0.0
+    else:
+        raise ConfigError(f"designs/{spec['plant_from']}/simulations/{run}: unknown disturbance "
+                          f"{runspec['disturbance']!r} (sine or impulse)")
+
+    def scheduling(t, x, y):
+        return np.clip(model.scheduling_parameters(x), lo, hi)
+
+    def inside(t, x, y):
+        p = model.scheduling_parameters(x)
+        return bool(np.all(p >= lo - 1e-12) and np.all(p <= hi + 1e-12))
+
+    result = simulate_closed_loop(
+        lambda t, x, v: model.vector_field(x, v), ScheduledController(controller.matrices, scheduling, name=design_id),
+        x0=x0, t_final=runspec["t_final"], output=lambda t, x: x[:2], controller_input=lambda t, y: y,
+        plant_input=lambda t, u: np.array([disturbance(t), u[0]]),
+        method=integ["method"], dt=integ["dt"], iteration=integ.get("iteration", "fixed-point"),
+        record=lambda t, x, y: model.scheduling_parameters(x), admissible=inside)
+    theta, z, torque, p = result.y[0], result.y[1], result.u[0], result.recorded
+    metrics = dict(peak_theta_deg=float(np.rad2deg(np.max(np.abs(theta)))), peak_z_cm=float(100 * np.max(np.abs(z))),
+                   peak_torque=float(np.max(np.abs(torque))), rms_torque=float(np.sqrt(np.mean(torque ** 2))),
+                   p1_range=[float(p[0].min()), float(p[0].max())], p2_range=[float(p[1].min()), float(p[1].max())],
+                   inside_design_box=bool(np.all(result.admissible)), first_violation_s=result.first_violation,
+                   integrator=result.stats.method)
+    if runspec["disturbance"] == "impulse":
+        st = max(settling_time(result.t, theta, 0.0), settling_time(result.t, z, 0.0))
+        metrics["settling_time_s"] = None if not np.isfinite(st) else float(st)
+    if hasattr(controller, "closed_loop_lmi_max_eig"):
+        stride = int(spec["simulation"]["lmi_stride"])
+        idx = [i for i in range(0, result.t.size, stride) if result.admissible[i]]
+        vals = [controller.closed_loop_lmi_max_eig(p[:, i]) for i in idx]
+        metrics["trajectory_lmi_worst"] = float(max(vals)) if vals else None
+        metrics["trajectory_lmi_points"] = len(vals)
+    return result, metrics
