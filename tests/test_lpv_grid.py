@@ -8,7 +8,7 @@ import pytest
 from lmicontrol.errors import ConfigError
 from lmicontrol.lft import ParameterBox
 from lmicontrol.synthesis.hinf_lmi import hinfsyn_lmi
-from lmicontrol.synthesis.lpv_grid import (LPVGridOptions, LPVGridProblem, PolynomialBasis, RateModel,
+from lmicontrol.synthesis.lpv_grid import (ControllerOptions, LPVGridOptions, LPVGridProblem, PolynomialBasis, RateModel,
                                            check_certificate, check_points, frozen_lti_bound,
                                            lpv_grid_synthesis, verify_frozen_controllers)
 
@@ -134,3 +134,54 @@ def test_basis_needs_rate_information():
         toy_problem(RateModel(bounds=(1.0, np.inf)), {"p2": 1})
     with pytest.raises(ConfigError):
         RateModel(bounds=(-1.0, 1.0))
+
+
+CENTRAL = dataclasses.replace(SMALL, controller=ControllerOptions(method="central", table=(5, 5)))
+
+
+@pytest.fixture(scope="module")
+def central_identity_result():
+    return lpv_grid_synthesis(toy_problem(IDENTITY, {"p1": 2}), CENTRAL)
+
+
+def test_central_controller_keeps_the_closed_loop_lmi(central_identity_result, identity_result):
+    """The interpolated analytic-centre controller satisfies the closed-loop LMI at the check points and
+    at fresh random points; it has the certificate's gamma and smaller gains than the explicit formula."""
+    res = central_identity_result
+    assert res.gamma == pytest.approx(identity_result.gamma, rel=1e-6)
+    cc = res.controller_check
+    assert cc.ok and cc.n_failed == 0 and cc.worst < 0
+    assert len(cc.points) == len(res.check.points)
+    K, Kx = res.controller, identity_result.controller
+    assert K.method == "central" and Kx.method == "explicit"
+    rng = np.random.default_rng(11)
+    pts = BOX2.denormalize(BOX2.sample_normalized(30, rng))
+    assert max(K.closed_loop_lmi_max_eig(p) for p in pts) < 0
+    gains = [np.linalg.norm(np.block([[a, b], [c, d]]), 2) for a, b, c, d in (K.matrices(p) for p in pts)]
+    gains_x = [np.linalg.norm(np.block([[a, b], [c, d]]), 2) for a, b, c, d in (Kx.matrices(p) for p in pts)]
+    assert max(gains) < max(gains_x)
+    ver = verify_frozen_controllers(res, [[-1.0, 0.0], [0.3, 0.0], [1.0, 0.0]])
+    assert ver["all_stable"] and ver["n_above_gamma"] == 0 and ver["worst_norm"] <= res.gamma
+
+
+def test_central_controller_with_rate_vertices():
+    """Rate bounds (R(p1), S constant): one Theta^ for both rate vertices; frozen loops certified (p_dot = 0 inside)."""
+    res = lpv_grid_synthesis(toy_problem(RateModel(bounds=(1.0, np.inf)), {"p1": 1}), CENTRAL)
+    assert res.check.ok and res.controller_check.ok
+    pts = check_points(BOX2, (3, 3), 5, seed=4)
+    ver = verify_frozen_controllers(res, pts)
+    assert ver["all_stable"] and ver["n_above_gamma"] == 0
+    assert ver["closed_loop_lmi_worst"] < 0
+
+
+def test_controller_options_validation():
+    with pytest.raises(ConfigError, match="method"):
+        ControllerOptions(method="polynomial")
+    with pytest.raises(ConfigError, match="weight"):
+        ControllerOptions(method="central", weight=0.0)
+    with pytest.raises(ConfigError, match="table"):
+        ControllerOptions(method="central", table=(1, 4))
+    both = toy_problem(RateModel(bounds=(1.0, 1.0)), {"p1": 1})
+    both.S_basis = PolynomialBasis.from_degrees(BOX2.names, {"p2": 1})
+    with pytest.raises(ConfigError, match="R or S constant"):
+        lpv_grid_synthesis(both, CENTRAL)

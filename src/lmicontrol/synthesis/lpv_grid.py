@@ -63,9 +63,19 @@ Algorithm of :func:`lpv_grid_synthesis`
    is affine in ``Theta^ = [[A^, B^], [C^, D^]]`` with ``A^`` shifted by
    ``S R_dot + N M_dot^T``; with ``N`` constant (``S`` constant) or ``M``
    constant (``R`` constant) that shift vanishes and the controller does not
-   depend on ``p_dot`` (Apkarian & Adams 1998, section 3.3).  ``Theta^`` is the
-   explicit projection-lemma solution (one LMI: identity or no rates) or a
-   small SDP (rate-box vertices: one ``Theta^`` for all of them).
+   depend on ``p_dot`` (Apkarian & Adams 1998, section 3.3).  ``Theta^`` is
+   (:class:`ControllerOptions`) either the explicit projection-lemma solution
+   (one LMI: identity or no rates) or a small SDP (rate-box vertices: one
+   ``Theta^`` for all of them) at each ``p`` -- of size ~ 1/margin, a high-gain
+   controller on singular problems -- or the analytic centre
+
+       Theta^*(p) = argmin  w/2 ||Theta^||_F^2 - sum_v log det(-L_v(p, Theta^))
+
+   of the closed-loop LMIs ``L_v`` at all rate vertices (unique, analytic in
+   ``p``, moderate size), tabulated on a tensor grid and interpolated
+   multilinearly in ``Theta^``; the closed-loop LMI of the interpolated
+   controller is re-checked in numpy at the check points (cells holding
+   failures are split).
 """
 from __future__ import annotations
 
@@ -1337,10 +1347,6 @@ def _central_controller(ctx, Rk, Sk, gamma, checks, opt):
     """
     co = opt.controller
     pb = ctx.problem
-    if not (pb.R_basis.depends_on == () or pb.S_basis.depends_on == ()):
-        if pb.rates.kind == "bounds" or pb.rates.include_frozen:
-            raise ConfigError("ControllerOptions: method 'central' with several rate vertices needs R or S "
-                              "constant (otherwise the controller depends on p_dot); use method 'explicit'")
     box = pb.box
     sizes = co.table or (9,) * box.n_parameters
     if len(sizes) != box.n_parameters:
@@ -1395,6 +1401,10 @@ def lpv_grid_synthesis(problem: LPVGridProblem, options: LPVGridOptions | None =
         The SDP solver failed or its point fails the numpy check on the design grid.
     """
     opt = options or LPVGridOptions()
+    if opt.controller.method == "central" and not (problem.R_basis.depends_on == () or problem.S_basis.depends_on == ()):
+        if problem.rates.kind == "bounds" or problem.rates.include_frozen:
+            raise ConfigError("ControllerOptions: method 'central' with several rate vertices needs R or S "
+                              "constant (otherwise the controller depends on p_dot); use method 'explicit'")
     t_start = time.perf_counter()
     ctx = _Context(problem, opt)
     box = problem.box
