@@ -62,10 +62,16 @@ def _pbh_defects(A, B, tol_stab, rank_tol):
     Bu = (Z.conj().T @ B)[ns:]
     nu = Tu.shape[0]
     scale = max(1.0, np.linalg.norm(Tu, 2), np.linalg.norm(Bu, 2))
+    # stabilizability does not depend on the input scaling: a mode also passes when the test holds with
+    # Bu scaled to unit norm against the scale of the modes alone (a large ||B|| no longer inflates the
+    # tolerance: the RTAC cart mode at p1 = 0.1 is weakly but truly controllable, ratio 1.6e-6)
+    bn = np.linalg.norm(Bu, 2)
+    Bn, scale_n = (Bu / bn if bn > 0 else Bu), max(1.0, np.linalg.norm(Tu, 2))
     bad = []
     for lam in np.diag(Tu):
         sv = np.linalg.svd(np.hstack([Tu - lam * np.eye(nu), Bu]), compute_uv=False)
-        if sv[nu - 1] < rank_tol * scale:
+        sv_n = np.linalg.svd(np.hstack([Tu - lam * np.eye(nu), Bn]), compute_uv=False)
+        if sv[nu - 1] < rank_tol * scale and sv_n[nu - 1] < rank_tol * scale_n:
             bad.append(complex(lam))
     return bad
 
@@ -75,7 +81,9 @@ def check_stabilizable_detectable(A, B2, C2, *, tol_stab=1e-9, rank_tol=1e-7):
 
     PBH test: for each eigenvalue ``lam`` with ``Re lam >= -tol_stab max(1, |lam|)``,
     ``[A - lam I, B2]`` must have full row rank and ``[A - lam I; C2]`` full
-    column rank (smallest singular value above ``rank_tol * max(1, ||A||_1, ||B||_1)``).
+    column rank (smallest singular value above ``rank_tol * max(1, ||A_u||, ||B_u||)``
+    on the critical part ``(A_u, B_u)``, or, with ``B_u`` scaled to unit norm, above
+    ``rank_tol * max(1, ||A_u||)``: the verdict does not depend on the input scaling).
     """
     bad_b = _pbh_defects(A, B2, tol_stab, rank_tol)
     if bad_b:
