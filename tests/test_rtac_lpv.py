@@ -56,3 +56,20 @@ def test_options_from_config(config):
         rtac_lpv.problem(config, rate_model="fast")
     with pytest.raises(ConfigError, match="no designs"):
         rtac_lpv.options(config, "rtac_lpv_missing")
+
+
+def test_pbh_test_accepts_the_weakly_controllable_cart_mode(config):
+    """At (p1, p2) = (0.1, 0) the cart mode is weakly but truly controllable (coupling m e p1); the PBH test
+    of hinfsyn_lmi accepts it whatever the torque input's scale; a truly uncontrollable mode is still rejected."""
+    from lmicontrol.errors import NotStabilizableError
+    from lmicontrol.synthesis.rs_lmis import check_stabilizable_detectable
+    pb = rtac_lpv.problem(config)
+    A, B, C, _ = pb.plant(np.array([0.1, 0.0]))
+    w = config["designs"]["rtac_lpv"]["synthesis"]["frequency_scale"]
+    B2, C2 = B[:, -pb.ncon:] / np.sqrt(w), C[-pb.nmeas:] / np.sqrt(w)
+    for c in (1.0, 1e-3, 1e3):
+        check_stabilizable_detectable(A / w, c * B2, C2)
+    A2 = np.diag([0.0, 1.0, -1.0])
+    for c in (1.0, 1e3):
+        with pytest.raises(NotStabilizableError, match="not stabilizable"):
+            check_stabilizable_detectable(A2, c * np.array([[1.0], [0.0], [1.0]]), np.eye(3))
