@@ -198,6 +198,7 @@ designs:
       max_refinements: 4
       check_grid: [21, 21]
       check_random: 500
+      rs_bound: 1.0e+4     # certificate only (no controller): the bound of the issue's measurements
   missile_gs:              # section 7.3, (7.3.2)-(7.3.3)
     weights:
       W1: {given: direct, num: [2.01], den: [1.0, 0.201]}

@@ -180,9 +180,10 @@ properties:
           lower_bound_grid: {type: array, items: {type: integer, minimum: 1}, minItems: 2, maxItems: 2}
           rate_sweep:
             type: object
-            required: [nu2, grid, max_refinements, check_grid, check_random]
+            required: [nu2, grid, max_refinements, check_grid, check_random, rs_bound]
             properties:
               nu2: {type: array, items: {type: number, minimum: 0}}
+              rs_bound: {$ref: "#/$defs/positive"}
               grid: {type: array, items: {type: integer, minimum: 1}, minItems: 2, maxItems: 2}
               max_refinements: {type: integer, minimum: 0}
               check_grid: {type: array, items: {type: integer, minimum: 1}, minItems: 2, maxItems: 2}

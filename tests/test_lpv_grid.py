@@ -8,8 +8,8 @@ import pytest
 from lmicontrol.errors import ConfigError
 from lmicontrol.lft import ParameterBox
 from lmicontrol.synthesis.hinf_lmi import hinfsyn_lmi
-from lmicontrol.synthesis.lpv_grid import (ControllerOptions, LPVGridOptions, LPVGridProblem, PolynomialBasis, RateModel,
-                                           check_certificate, check_points, frozen_lti_bound,
+from lmicontrol.synthesis.lpv_grid import (ControllerOptions, LPVGridController, LPVGridOptions, LPVGridProblem,
+                                           PolynomialBasis, RateModel, check_certificate, check_points, frozen_lti_bound,
                                            lpv_grid_synthesis, verify_frozen_controllers)
 
 from random_plants import regular_plant
@@ -185,3 +185,16 @@ def test_controller_options_validation():
     both.S_basis = PolynomialBasis.from_degrees(BOX2.names, {"p2": 1})
     with pytest.raises(ConfigError, match="R or S constant"):
         lpv_grid_synthesis(both, CENTRAL)
+
+
+def test_controller_round_trip_through_arrays(central_identity_result):
+    res = central_identity_result
+    K = res.controller
+    arrays = K.to_arrays()
+    K2 = LPVGridController.from_arrays(toy_problem(IDENTITY, {"p1": 2}), CENTRAL, arrays)
+    for p in ([-0.3, 0.7], [0.9, -0.2]):
+        for M1, M2 in zip(K.matrices(p), K2.matrices(p)):
+            assert np.array_equal(M1, M2)
+    with pytest.raises(ConfigError, match="differs"):
+        LPVGridController.from_arrays(toy_problem(IDENTITY, {"p1": 2}),
+                                      dataclasses.replace(CENTRAL, frequency_scale=2.0), arrays)

@@ -208,8 +208,8 @@ def frozen_lower_bound(config: dict, design_id: str = "rtac_lpv") -> dict:
 def rate_sweep(config: dict, design_id: str = "rtac_lpv", nu2_values=None) -> list:
     """``gamma`` against ``nu2`` for generic bounds ``|p1_dot| <= rate_bounds/p1``, ``|p2_dot| <= nu2``.
 
-    Each point is a refined design on the ``rate_sweep`` grids (certificate only,
-    no controller); an infeasible point is reported with ``gamma = inf``.
+    Each point is a refined design on the ``rate_sweep`` grids with its ``rs_bound``
+    (certificate only, no controller); an infeasible point is reported with ``gamma = inf``.
     """
     spec, _ = _spec(config, design_id)
     sw = spec["rate_sweep"]
@@ -217,7 +217,7 @@ def rate_sweep(config: dict, design_id: str = "rtac_lpv", nu2_values=None) -> li
     base = options(config, design_id)
     opts = LPVGridOptions(**{**base.__dict__, "grid": tuple(sw["grid"]), "max_refinements": int(sw["max_refinements"]),
                              "check_grid": tuple(sw["check_grid"]), "check_random": int(sw["check_random"]),
-                             "controller": ControllerOptions(method="explicit")})
+                             "rs_bound": float(sw["rs_bound"]), "controller": ControllerOptions(method="explicit")})
     out = []
     for nu2 in nu2_values:
         pb = problem(config, design_id, "bounds", nu2)

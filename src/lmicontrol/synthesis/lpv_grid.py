@@ -817,6 +817,46 @@ class LPVGridController:
                 v[c] = f[c]
         return v
 
+    def to_arrays(self) -> dict:
+        """The controller's data as named arrays (for an ``.npz`` file; :meth:`from_arrays` rebuilds it).
+
+        ``gamma``, ``R_coefficients``, ``S_coefficients`` (scaled coordinates), the
+        scalings (``state_scaling``, ``u_scaling``, ``y_scaling``, ``frequency_scale``)
+        and, for the central method, ``theta_axis_<i>`` and ``theta_values``.
+        """
+        sc = self._ctx.sc
+        out = dict(gamma=np.array(self.gamma), R_coefficients=self.Rk, S_coefficients=self.Sk,
+                   state_scaling=sc.t, u_scaling=sc.su, y_scaling=sc.sy, frequency_scale=np.array(sc.omega))
+        if self.theta_table is not None:
+            for i, a in enumerate(self.theta_table.axes):
+                out[f"theta_axis_{i}"] = a
+            out["theta_values"] = self.theta_table.values
+        return out
+
+    @classmethod
+    def from_arrays(cls, problem: "LPVGridProblem", options: "LPVGridOptions", arrays) -> "LPVGridController":
+        """Rebuild a controller saved by :meth:`to_arrays` for the same ``problem`` and ``options``.
+
+        Raises
+        ------
+        ConfigError
+            If the scalings recomputed from ``problem``/``options`` differ from the saved ones
+            (the plant or the options changed since the controller was saved).
+        """
+        ctx = _Context(problem, options)
+        sc = ctx.sc
+        for name, now in (("state_scaling", sc.t), ("u_scaling", sc.su), ("y_scaling", sc.sy),
+                          ("frequency_scale", sc.omega)):
+            if not np.allclose(np.asarray(arrays[name], float), now, rtol=1e-12, atol=0):
+                raise ConfigError(f"LPVGridController.from_arrays: saved {name} differs from the one of this "
+                                  "problem/options: the plant or the options changed; re-run the design")
+        table = None
+        if "theta_values" in arrays:
+            k = problem.box.n_parameters
+            table = ThetaTable([arrays[f"theta_axis_{i}"] for i in range(k)], arrays["theta_values"])
+        return cls(ctx, np.asarray(arrays["R_coefficients"], float), np.asarray(arrays["S_coefficients"], float),
+                   float(np.asarray(arrays["gamma"])), table)
+
     @property
     def method(self) -> str:
         """``"central"`` (interpolated analytic centres) or ``"explicit"`` (projection formula at each ``p``)."""
