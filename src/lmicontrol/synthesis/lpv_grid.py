@@ -72,8 +72,8 @@ Algorithm of :func:`lpv_grid_synthesis`
        Theta^*(p) = argmin  w/2 ||Theta^||_F^2 - sum_v log det(-L_v(p, Theta^))
 
    of the closed-loop LMIs ``L_v`` at all rate vertices (unique, analytic in
-   ``p``, moderate size), tabulated on a tensor grid and interpolated
-   multilinearly in ``Theta^``; the closed-loop LMI of the interpolated
+   ``p``, moderate size), tabulated on a tensor grid and interpolated in
+   ``Theta^`` (C1 cubic Hermite); the closed-loop LMI of the interpolated
    controller is re-checked in numpy at the check points (cells holding
    failures are split).
 """
@@ -334,8 +334,8 @@ class ControllerOptions:
         ``Theta^*(p) = argmin weight/2 ||Theta^||_F^2 - sum_v log det(-L_v(p, Theta^))``
         of the transformed closed-loop LMIs ``L_v`` (every rate vertex ``v``), which
         is unique and analytic in ``p``; it is computed on a tensor ``table`` of the
-        box and interpolated multilinearly (in ``Theta^``, the controller then follows
-        from the inverse change of variables at ``p``), and the closed-loop LMI of
+        box and interpolated by C1 cubic Hermite splines (in ``Theta^``; the controller
+        then follows from the inverse change of variables at ``p``), and the closed-loop LMI of
         that interpolated controller is checked at the check points, the table cells
         holding failures being split (refinement).
     weight : float
@@ -779,7 +779,7 @@ class LPVGridController:
     controller does not depend on ``p_dot`` when ``S`` or ``R`` is constant.
 
     With a ``theta_table`` (:class:`ControllerOptions` ``method="central"``) the
-    transformed controller variables ``Theta^(p)`` are interpolated multilinearly
+    transformed controller variables ``Theta^(p)`` are interpolated (C1 cubic Hermite)
     in a table of analytic centres and ``matrices(p)`` is the inverse change of
     variables only (no LMI solve at ``p``).
     """
@@ -1091,8 +1091,41 @@ def _multilinear(axes, values, p):
     return M
 
 
+def _hermite_weights(a, v):
+    """Weights ``w`` (over the nodes ``a``) of the C1 cubic Hermite interpolant at ``v``: ``f(v) = sum_j w_j f_j``.
+
+    Node slopes by central differences (one-sided at the ends); outside ``[a_0, a_-1]``
+    the interpolant continues linearly with the end slope (C1 at the ends).  Two
+    nodes give linear interpolation.
+    """
+    n = len(a)
+    w = np.zeros(n)
+
+    def slope(j):
+        s = np.zeros(n)
+        lo, hi = max(j - 1, 0), min(j + 1, n - 1)
+        s[hi] += 1.0 / (a[hi] - a[lo])
+        s[lo] -= 1.0 / (a[hi] - a[lo])
+        return s
+
+    if v <= a[0]:
+        w[0] = 1.0
+        return w + (v - a[0]) * slope(0)
+    if v >= a[-1]:
+        w[-1] = 1.0
+        return w + (v - a[-1]) * slope(n - 1)
+    i = int(min(max(np.searchsorted(a, v) - 1, 0), n - 2))
+    h = a[i + 1] - a[i]
+    t = (v - a[i]) / h
+    h00, h10, h01, h11 = 2 * t ** 3 - 3 * t ** 2 + 1, t ** 3 - 2 * t ** 2 + t, -2 * t ** 3 + 3 * t ** 2, t ** 3 - t ** 2
+    w[i] += h00
+    w[i + 1] += h01
+    return w + h10 * h * slope(i) + h11 * h * slope(i + 1)
+
+
 class ThetaTable:
-    """Analytic centres ``Theta^*(p)`` (scaled coordinates) on a tensor grid, interpolated multilinearly.
+    """Analytic centres ``Theta^*(p)`` (scaled coordinates) on a tensor grid, interpolated by tensor-product
+    C1 cubic Hermite splines (linear continuation outside the table: no kinks for the ODE integrator).
 
     Attributes
     ----------
@@ -1107,8 +1140,13 @@ class ThetaTable:
         self.values = np.asarray(values, float)
 
     def at(self, p) -> np.ndarray:
-        """``Theta^(p)`` interpolated (``p`` clamped to the table)."""
-        return _multilinear(self.axes, self.values, p)
+        """``Theta^(p)`` interpolated (continued linearly outside the table)."""
+        out = self.values
+        for a, v in zip(self.axes, np.asarray(p, float)):
+            w = _hermite_weights(a, v)
+            nz = np.flatnonzero(w)
+            out = np.tensordot(w[nz], out[nz], 1)
+        return out
 
     @property
     def n_nodes(self) -> int:
