@@ -173,8 +173,10 @@ designs:
       max_refinements: 8
       max_added: 30        # worst failing check points added per refinement round
       frequency_scale: 10.0  # s -> s/10 (cart mode 11.3 rad/s), as for rtac_gs
-      rs_bound: 30.0       # R(p_i), S <= 30 I (scaled): same gamma as 1e4 (measured, benchmarks/lpv_grid_results.md)
-                           # but a well-conditioned certificate; with 1e4 the controller has poles ~2e4 rad/s
+      rs_bound: 3.0        # R(p_i), S <= 3 I (scaled): the smallest bound that leaves gamma within 0.1 % of the
+                           # unbounded one (1e4: 2.3189, 30: 2.3189, 3: 2.3204, <= 2: no certificate; measured,
+                           # benchmarks/lpv_grid_results.md); the best-conditioned certificate, hence a gentle
+                           # controller (with 1e4: poles ~2e4 rad/s, the nonlinear runs fail)
       gamma_backoff: 0.01
       margin_cap: 1.0e-2
     controller:            # lmicontrol.synthesis.lpv_grid.ControllerOptions
@@ -191,6 +193,8 @@ designs:
       frozen_random: 100
     simulation:
       lmi_stride: 10       # closed-loop LMI of the controller evaluated at every 10th sample of each run
+      saturation_margin: 0.05  # outside the box the controller is scheduled by a C1 saturation of p
+                               # reaching at most 5 % of the box width beyond it
     lower_bound_grid: [10, 9]    # frozen LTI optimum (hinfsyn_lmi) on this grid: the physical limit
     rate_sweep:            # figure extra_rtac_lpv_rates: gamma against nu2 (generic bounds)
       nu2: [2.0, 5.0, 20.0, 100.0, 200.0]

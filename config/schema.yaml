@@ -173,9 +173,10 @@ properties:
             additionalProperties: false
           simulation:
             type: object
-            required: [lmi_stride]
+            required: [lmi_stride, saturation_margin]
             properties:
               lmi_stride: {type: integer, minimum: 1}
+              saturation_margin: {$ref: "#/$defs/positive"}
             additionalProperties: false
           lower_bound_grid: {type: array, items: {type: integer, minimum: 1}, minItems: 2, maxItems: 2}
           rate_sweep:

@@ -233,12 +233,25 @@ def rate_sweep(config: dict, design_id: str = "rtac_lpv", nu2_values=None) -> li
     return out
 
 
+def _soft_saturation(p, lo, hi, margin):
+    """``p`` inside ``[lo, hi]``; outside ``hi + m (1 - exp(-(p - hi) / m))`` (and symmetric below): C1, bounded."""
+    p = np.asarray(p, float).copy()
+    up, dn = p > hi, p < lo
+    p[up] = hi[up] + margin[up] * (1.0 - np.exp(-(p[up] - hi[up]) / margin[up]))
+    p[dn] = lo[dn] - margin[dn] * (1.0 - np.exp(-(lo[dn] - p[dn]) / margin[dn]))
+    return p
+
+
 def simulate(config: dict, controller, run: str, design_id: str = "rtac_lpv"):
     """Nonlinear RTAC run ``designs/<plant_from>/simulations/<run>`` (Figures 6.11-6.15) with the LPV controller.
 
     ``controller.matrices(p) -> (A_K, B_K, C_K, D_K)`` (positive feedback ``u = K y``)
-    is scheduled by the measured ``p(x) = [cos theta, theta_dot sin theta]``,
-    saturated to the box, as in ``workflow/scripts/rtac_gs_simulation.py``.  If the
+    is scheduled by the measured ``p(x) = [cos theta, theta_dot sin theta]`` as in
+    ``workflow/scripts/rtac_gs_simulation.py``, passed through a C1 saturation that is the
+    identity on the box and stays within ``simulation/saturation_margin`` (fraction of the
+    box width) outside it: the certified controller inside, a smooth bounded continuation
+    outside (a hard clip has a kink that stalls the Newton iteration; no saturation lets
+    the extrapolated controller blow up far outside the box).  If the
     controller has ``closed_loop_lmi_max_eig`` (an
     :class:`~lmicontrol.synthesis.lpv_grid.LPVGridController`), its closed-loop LMI is
     evaluated along the run (every ``simulation/lmi_stride``-th sample inside the box).
@@ -270,8 +283,10 @@ def simulate(config: dict, controller, run: str, design_id: str = "rtac_lpv"):
         raise ConfigError(f"designs/{spec['plant_from']}/simulations/{run}: unknown disturbance "
                           f"{runspec['disturbance']!r} (sine or impulse)")
 
+    margin = float(spec["simulation"]["saturation_margin"]) * (hi - lo)
+
     def scheduling(t, x, y):
-        return np.clip(model.scheduling_parameters(x), lo, hi)
+        return _soft_saturation(model.scheduling_parameters(x), lo, hi, margin)
 
     def inside(t, x, y):
         p = model.scheduling_parameters(x)
