@@ -1212,6 +1212,14 @@ def _solve_grid(ctx, points, opt, gamma_guess):
 
     def ev(g):
         t, Rk, Sk, worst, st = sdp.margin(g, pts, opt.solver)
+        if t is None and "infeasible" in st and evals and all(e["t"] <= 0 for e in evals):
+            # the margin SDP is feasible in exact arithmetic (t is free): after only negative margins,
+            # a solver verdict "infeasible" at a large gamma means the LMIs have no positive margin
+            raise InfeasibleError(
+                f"lpv_grid_synthesis: the gridded LMIs have no positive margin on {len(points)} design points "
+                f"for gamma up to {max(e['gamma'] for e in evals):.4g} (then the solver returned {st} at "
+                f"gamma = {g:.4g}; R, S <= rs_bound = {opt.rs_bound:g}): the rate information is too weak "
+                "for these Lyapunov bases. Try smaller rate bounds, richer bases, or a larger rs_bound.")
         if t is None:
             raise SolverError(f"lpv_grid_synthesis: margin SDP at gamma = {g:.6g} failed (status {st}); "
                               "try solver='SCS' or another frequency_scale")
