@@ -219,8 +219,9 @@ designs:
       impulse:   {disturbance: impulse, amplitude: 1.0, t_final: 10.0}  # N s, applied at t = 0
     integration: {method: trapezoidal, iteration: newton, dt: 1.0e-3}
   rtac_lpv:                # beyond the thesis (issue 13): gridded LPV synthesis with parameter-dependent
-                           # Lyapunov matrices (lmicontrol.synthesis.lpv_grid); plant, weights, noise channels
-                           # and box are those of rtac_gs (designs/rtac_gs, rtac/gs_parameter_bounds)
+                           # Lyapunov matrices (lmicontrol.synthesis.lpv_grid, lmicontrol.cases.rtac_lpv)
+    plant_from: rtac_gs    # weights, noise channels, nonlinear runs and integrator of this design;
+                           # box rtac/gs_parameter_bounds
     method: lpv_grid
     rate_model: identity   # identity: p1_dot = -p2 exactly (docs/assumptions.md), p2_dot unbounded;
                            # bounds: |p1_dot| <= rate_bounds/p1, |p2_dot| <= rate_bounds/p2; none: constant R, S
@@ -235,17 +236,28 @@ designs:
       max_refinements: 8
       max_added: 30        # worst failing check points added per refinement round
       frequency_scale: 10.0  # s -> s/10 (cart mode 11.3 rad/s), as for rtac_gs
-      rs_bound: 1.0e+4
+      rs_bound: 3.0        # R(p_i), S <= 3 I (scaled): the smallest bound that leaves gamma within 0.1 % of the
+                           # unbounded one (1e4: 2.3189, 30: 2.3189, 3: 2.3204, <= 2: no certificate; measured,
+                           # benchmarks/lpv_grid_results.md); the best-conditioned certificate, hence a gentle
+                           # controller (with 1e4: poles ~2e4 rad/s, the nonlinear runs fail)
       gamma_backoff: 0.01
       margin_cap: 1.0e-2
+    controller:            # lmicontrol.synthesis.lpv_grid.ControllerOptions
+      method: central      # analytic centres of the closed-loop LMI, tabulated and interpolated in Theta^
+                           # (explicit: projection formula, high gain here since D12 = 0)
+      weight: 1.0e-2       # weight of ||Theta^||_F^2 in the analytic centre
+      table: [10, 9]       # initial table nodes (p1, p2); cells holding failing check points are split
+      max_refinements: 3
     check:                 # certificate check (numpy eigenvalues) and frozen closed-loop check
       grid: [41, 41]
       random_points: 8000
       seed: 13
       frozen_grid: [10, 9]     # includes p2 = 0 (the constant trajectories under the identity)
       frozen_random: 100
-    simulation_table: [46, 81]   # controller tabulated on this grid of the box for the nonlinear runs
-                                 # (multilinear interpolation; closed-loop LMI re-checked at random points)
+    simulation:
+      lmi_stride: 10       # closed-loop LMI of the controller evaluated at every 10th sample of each run
+      saturation_margin: 0.05  # outside the box the controller is scheduled by a C1 saturation of p
+                               # reaching at most 5 % of the box width beyond it
     lower_bound_grid: [10, 9]    # frozen LTI optimum (hinfsyn_lmi) on this grid: the physical limit
     rate_sweep:            # figure extra_rtac_lpv_rates: gamma against nu2 (generic bounds)
       nu2: [2.0, 5.0, 20.0, 100.0, 200.0]
@@ -253,6 +265,7 @@ designs:
       max_refinements: 4
       check_grid: [21, 21]
       check_random: 500
+      rs_bound: 1.0e+4     # certificate only (no controller): the bound of the issue's measurements
   missile_gs:              # section 7.3, (7.3.2)-(7.3.3)
     method: lft                # LFT gain scheduling (4.3)
     weights:

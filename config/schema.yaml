@@ -146,9 +146,10 @@ properties:
     properties:
       rtac_lpv:
         type: object
-        required: [method, rate_model, include_frozen, rate_bounds, bases, synthesis, check, simulation_table,
-                   lower_bound_grid, rate_sweep]
+        required: [method, plant_from, rate_model, include_frozen, rate_bounds, bases, synthesis, controller, check,
+                   simulation, lower_bound_grid, rate_sweep]
         properties:
+          plant_from: {type: string}
           method: {$ref: "#/$defs/method"}
           rate_model: {enum: [identity, bounds, none]}
           include_frozen: {type: boolean}
@@ -188,13 +189,29 @@ properties:
               frozen_grid: {type: array, items: {type: integer, minimum: 1}, minItems: 2, maxItems: 2}
               frozen_random: {type: integer, minimum: 0}
             additionalProperties: false
-          simulation_table: {type: array, items: {type: integer, minimum: 2}, minItems: 2, maxItems: 2}
+          controller:
+            type: object
+            required: [method, weight, table, max_refinements]
+            properties:
+              method: {enum: [central, explicit]}
+              weight: {$ref: "#/$defs/positive"}
+              table: {type: array, items: {type: integer, minimum: 2}, minItems: 2, maxItems: 2}
+              max_refinements: {type: integer, minimum: 0}
+            additionalProperties: false
+          simulation:
+            type: object
+            required: [lmi_stride, saturation_margin]
+            properties:
+              lmi_stride: {type: integer, minimum: 1}
+              saturation_margin: {$ref: "#/$defs/positive"}
+            additionalProperties: false
           lower_bound_grid: {type: array, items: {type: integer, minimum: 1}, minItems: 2, maxItems: 2}
           rate_sweep:
             type: object
-            required: [nu2, grid, max_refinements, check_grid, check_random]
+            required: [nu2, grid, max_refinements, check_grid, check_random, rs_bound]
             properties:
               nu2: {type: array, items: {type: number, minimum: 0}}
+              rs_bound: {$ref: "#/$defs/positive"}
               grid: {type: array, items: {type: integer, minimum: 1}, minItems: 2, maxItems: 2}
               max_refinements: {type: integer, minimum: 0}
               check_grid: {type: array, items: {type: integer, minimum: 1}, minItems: 2, maxItems: 2}
