@@ -119,9 +119,17 @@ show_figures("fig5_7", "fig5_8", "fig5_9", "fig5_10", "fig5_11")
 
 # %%
 weights_table(design_weights(CONFIG, "manip_mu"))
-mu = result("manip_mu/synthesis.json")
+mu = result("manip_mu/summary.json")
 if mu is not None:
-    print({key: mu[key] for key in ("gamma", "order", "mu_peak", "rp_mu_peak") if key in mu})
+    print(f"mu controller: order {mu.get('order')} (thesis 36); peak of the robust-stability mu "
+          f"{mu.get('mu_rs_peak')} (thesis 1.28), of the robust-performance mu {mu.get('mu_rp_peak')} (thesis 1.45)")
+worst = result("manip_mu/worst_case.json")
+if worst is not None:
+    print("worst case:", {key: value for key, value in worst.items() if isinstance(value, (int, float))})
+sweep = result("manip_mu/q2_sweep.json")
+if sweep is not None:
+    print(f"closed loop stable at every q2 of the sweep: {sweep.get('q2_stable')}; largest RS mu at "
+          f"q2 = {sweep.get('q2_rs_peak_at')} deg")
 show_figures("fig5_12", "fig5_13", "fig5_14", "fig5_15", "fig5_16", "fig5_17", "fig5_18", "fig5_19", "fig5_20")
 
 # %% [markdown]
@@ -155,14 +163,19 @@ show_figures("fig5_25", "fig5_26")
 # and 10 by balanced truncation (Figures 5.28–5.30).
 
 # %%
+for design in ("manip_mu_r15", "manip_mu_r10"):
+    reduced = result(f"{design}/reduction.json")
+    if reduced is not None:
+        print(f"{design}: order {reduced.get('order')} from {reduced.get('original_order')}, "
+              f"error {reduced.get('reduction_error')} (balanced-truncation bound {reduced.get('hsv_bound')})")
 show_figures("fig5_27", "fig5_28", "fig5_29", "fig5_30")
 
 # %% [markdown]
 # ## Other figures of this chapter
 #
-# Figures of chapter 5 (or beyond the thesis, for the manipulator) registered in `config/figures.yaml`
-# after this notebook was written.
+# Figures of chapter 5 (or beyond the thesis, for the manipulator and its μ design, e.g. the μ of the
+# μ-controller for other uncertainty structures) registered in `config/figures.yaml`.
 
 # %%
-show_remaining_figures("Chapter 5", extras_matching="manip")
-show_remaining_figures("Appendix B", extras_matching="manip")
+show_remaining_figures("Chapter 5", extras_matching=("manip", "mu"))
+show_remaining_figures("Appendix B", extras_matching=("manip", "mu"))

@@ -149,4 +149,4 @@ show_figures("fig6_11", "fig6_12", "fig6_13", "fig6_14", "fig6_15")
 lpv = result("rtac_lpv/synthesis.json")
 if lpv is not None:
     print({key: value for key, value in lpv.items() if isinstance(value, (int, float))})
-show_remaining_figures("Chapter 6", extras_matching="rtac")
+show_remaining_figures("Chapter 6", extras_matching=("rtac",))

@@ -99,4 +99,4 @@ show_figures("fig7_3")
 # after this notebook was written.
 
 # %%
-show_remaining_figures("Chapter 7", extras_matching="missile")
+show_remaining_figures("Chapter 7", extras_matching=("missile",))

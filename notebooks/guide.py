@@ -63,7 +63,9 @@ def show_figures(*tags: str) -> None:
         fig = REGISTRY[tag]
         _shown.add(tag)
         png = FIGURES / f"{tag}.png"
-        title = f"**Figure {fig['number']}**: {fig['caption']}"
+        beyond = figure_chapter(fig) == BEYOND_THE_THESIS
+        title = f"**{BEYOND_THE_THESIS}** ({tag}): {fig['caption']}" if beyond else \
+            f"**Figure {fig['number']}**: {fig['caption']}"
         if fig.get("status") == "implemented" and png.is_file():
             _display(Markdown(title + f"  (`snakemake -j2 {tag}`)"))
             _display(Image(filename=str(png), width=640))
@@ -71,15 +73,15 @@ def show_figures(*tags: str) -> None:
             _display(Markdown(title + " — *not built yet*"))
 
 
-def show_remaining_figures(chapter: str, extras_matching: str) -> None:
+def show_remaining_figures(chapter: str, extras_matching: tuple[str, ...]) -> None:
     """Show the figures of ``chapter`` (a report category, e.g. ``"Chapter 5"``) that the notebook has
-    not shown yet, and the figures beyond the thesis whose tag contains ``extras_matching`` (e.g.
-    ``"rtac"``): figures added to the registry later appear here without editing the notebook."""
+    not shown yet, and the figures beyond the thesis whose tag contains one of ``extras_matching``
+    (e.g. ``("rtac",)``): figures added to the registry later appear here without editing the notebook."""
     rest = [tag for tag, fig in REGISTRY.items() if tag not in _shown and (
         figure_chapter(fig) == chapter
-        or (figure_chapter(fig) == BEYOND_THE_THESIS and extras_matching in tag))]
+        or (figure_chapter(fig) == BEYOND_THE_THESIS and any(word in tag for word in extras_matching)))]
     if not rest:
-        print(f"Every figure of {chapter} (and beyond the thesis, for {extras_matching!r}) in "
+        print(f"Every figure of {chapter} (and beyond the thesis, for {', '.join(extras_matching)}) in "
               "config/figures.yaml is shown above.")
     show_figures(*rest)
 

@@ -17,7 +17,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from lmicontrol.report import FIGURE_SPACE, comparison_rows, figure_chapter, rebuild_command
+from lmicontrol.report import BEYOND_THE_THESIS, FIGURE_SPACE, comparison_rows, figure_chapter, rebuild_command
 from snakemake_workspace import REPO, run_snakemake
 
 pytestmark = pytest.mark.slow
@@ -101,7 +101,9 @@ def test_every_built_figure_is_in_the_report(built, report, registry):
         assert key in categories[figure_chapter(fig)][subcategory], tag
         # the caption shown under the figure: number, thesis caption, the command that rebuilds it
         shown = " ".join(re.sub(r"<[^>]+>", "", entry["caption"]).split())
-        assert f"Figure {fig['number']} ({figure_chapter(fig)}): {fig['caption']}" in shown, shown
+        title = (f"{BEYOND_THE_THESIS} ({tag})" if figure_chapter(fig) == BEYOND_THE_THESIS
+                 else f"Figure {fig['number']} ({figure_chapter(fig)})")
+        assert f"{title}: {fig['caption']}" in shown, shown
         assert rebuild_command(tag) in shown
         assert decoded(entry["data_uri"]) == (built / "figures" / f"{tag}.png").read_bytes()
     planned = [tag for tag, fig in registry.items() if fig["status"] != "implemented"]

@@ -61,8 +61,9 @@ def test_notebook_after_the_full_run(built, tmp_path, name):
     figures = {tag: fig for tag, fig in registry().items() if figure_chapter(fig) in NOTEBOOKS[name]}
     built_tags = [tag for tag, fig in figures.items() if fig["status"] == "implemented"]
     images = [out for out in outputs(notebook) if "image/png" in out.get("data", {})]
-    assert len(images) == len(built_tags) > 0
     text = text_of(notebook)
+    # one image per figure shown (the chapter's and the extras it picks), each under its title
+    assert len(images) == text.count("  (`snakemake -j2 ") >= len(built_tags) > 0
     for tag in built_tags:
         assert f"**Figure {figures[tag]['number']}**: {figures[tag]['caption']}  (`snakemake -j2 {tag}`)" in text
     for tag, fig in figures.items():
