@@ -151,10 +151,8 @@ def manipulator_lpv_plant(manipulator: TwoLinkManipulator, time_constant: float,
 
 
 # --------------------------------------------------------------------------- exact cover of E(p)^-1
-#: Second scheduling coordinate of the exact cover: ``"p1"`` (default, coordinates
-#: ``(1/det H, p1, p2, p3)``) or ``"p1/det"`` (``(1/det H, p1/det H, p2, p3)``, issue 10's
-#: wording, whose box contains singular ``E^-1``; see :func:`exact_cover`).
-EXACT_COVER_COORDINATES = ("p1", "p1/det")
+#: Scheduling coordinates of the exact cover (see :func:`exact_cover`).
+EXACT_COVER_COORDINATES = ("tangent", "p1", "p1/det")
 
 
 @dataclass
@@ -163,24 +161,39 @@ class ExactCover:
 
     For ``E(p) = E0 + p1 E1`` with ``E1`` supported on a 2 x 2 block ``H(p1) =
     H0 + p1 H1`` (``E`` block diagonal, the rest constant) the adjugate of the
-    2 x 2 block is affine, ``adj H(p1) = adj H0 + p1 adj H1``, so
+    2 x 2 block is affine, ``adj H(p1) = adj H0 + p1 adj H1``, so with
+    ``t1 = 1/det H(p1)`` and ``t2 = p1/det H(p1)``
 
-        E(p)^-1 = Einv0 + (1/det H(p1)) (Einv1 + p1 Einv2)
+        E(p)^-1 = Einv0 + t1 Einv1 + t2 Einv2,   Einv1 = adj H0, Einv2 = adj H1
 
-    and, when ``p1`` enters only ``E``, the explicit matrices
-    ``[[E^-1 A(p), E^-1 B], [C, D]]`` are multi-affine in ``theta = (1/det H,
-    p1, p2, ..., pk)`` (coordinates ``"p1"``) -- and also in ``(1/det H, p1/det
-    H, p2, ...)`` (coordinates ``"p1/det"``).  Multilinear interpolation over a
-    box reproduces multi-affine functions, so the true explicit plant at ``p``
-    is the polytope member at ``theta(p)`` exactly.
+    (embedded in the block).  When ``p1`` enters only ``E`` the explicit
+    matrices ``[[E^-1 A(p), E^-1 B], [C, D]]`` are then affine in ``(t1, t2)``
+    for fixed ``(p2, ...)`` and affine in each ``p_j``; the scheduling
+    coordinates ``theta`` parametrize a region of the ``(t1, t2)`` plane that
+    contains the curve ``(t1(p1), t2(p1))`` by a multi-affine map of a box, so
+    the explicit plant is multi-affine in ``theta = (theta1, theta2, p2, ...)``
+    and multilinear interpolation over the box of ``theta`` reproduces the true
+    explicit plant at ``theta(p)`` exactly (:attr:`coordinates_kind`):
+
+    ``"tangent"``
+        ``theta = (t1, tau, p2, ...)``, ``t2 = tau w(t1)``, ``|tau| <= 1``, with
+        ``w`` the tangent of the curve at its end ``p1 = h`` (symmetric range
+        ``|p1| <= h``, ``det H = c0 - p1^2``): a trapezoid in ``(t1, t2)``
+        around the (concave) curve, the tightest of the three.
+    ``"p1"``
+        ``theta = (t1, p1, p2, ...)``, ``t2 = t1 p1``: the trapezoid
+        ``|t2| <= h t1``.
+    ``"p1/det"``
+        ``theta = (t1, t2, p2, ...)``: a box in ``(t1, t2)`` (issue 10's
+        coordinates); for the manipulator it contains singular ``E^-1`` and is
+        rejected by :func:`exact_cover`.
 
     Attributes
     ----------
     system : AffineParameterDependentSystem
         The descriptor plant (box of ``p``).
     box : ParameterBox
-        Box of ``theta``: exact range of ``1/det H`` (and of ``p1/det H``) over the
-        range of ``p1``, and the ranges of the other parameters.
+        Box of ``theta``.
     coordinates_kind : str
         One of :data:`EXACT_COVER_COORDINATES`.
     block : ndarray of int
@@ -188,7 +201,9 @@ class ExactCover:
     det_coefficients : (float, float, float)
         ``det H(p1) = c0 + c1 p1 + c2 p1^2``.
     einv : (ndarray, ndarray, ndarray)
-        ``Einv0, Einv1 = adj H0, Einv2 = adj H1`` (embedded in ``n x n``).
+        ``Einv0, Einv1, Einv2``.
+    tangent : (float, float)
+        ``(w0, w1)`` of ``w(t1) = w0 + w1 t1`` (``"tangent"`` only, else ``(0, 0)``).
     """
 
     system: AffineParameterDependentSystem
@@ -197,22 +212,35 @@ class ExactCover:
     block: np.ndarray
     det_coefficients: tuple
     einv: tuple
+    tangent: tuple = (0.0, 0.0)
 
     def coordinates(self, p) -> np.ndarray:
-        """``theta(p)``: ``(1/det H(p1), p1, p2, ...)`` or ``(1/det H, p1/det H, p2, ...)``."""
+        """Scheduling coordinates ``theta(p)`` of the physical parameters ``p`` (see :class:`ExactCover`)."""
         p = np.atleast_1d(np.asarray(p, float))
         c0, c1, c2 = self.det_coefficients
-        inv_det = 1.0 / (c0 + c1 * p[0] + c2 * p[0] ** 2)
-        second = p[0] if self.coordinates_kind == "p1" else p[0] * inv_det
-        return np.concatenate([[inv_det, second], p[1:]])
+        t1 = 1.0 / (c0 + c1 * p[0] + c2 * p[0] ** 2)
+        t2 = p[0] * t1
+        if self.coordinates_kind == "p1":
+            second = p[0]
+        elif self.coordinates_kind == "p1/det":
+            second = t2
+        else:
+            second = t2 / (self.tangent[0] + self.tangent[1] * t1)
+        return np.concatenate([[t1, second], p[1:]])
+
+    def t_coordinates(self, theta) -> tuple:
+        """``(t1, t2) = (1/det H, p1/det H)`` represented by ``theta`` (multi-affine in ``theta[:2]``)."""
+        a, b = float(theta[0]), float(theta[1])
+        if self.coordinates_kind == "p1":
+            return a, a * b
+        if self.coordinates_kind == "p1/det":
+            return a, b
+        return a, b * (self.tangent[0] + self.tangent[1] * a)
 
     def inverse_descriptor(self, theta) -> np.ndarray:
-        """``E^-1`` as the multi-affine function of ``theta`` (equal to ``E(p)^-1`` at ``theta = theta(p)``)."""
-        theta = np.asarray(theta, float)
-        E0, E1, E2 = self.einv
-        if self.coordinates_kind == "p1":
-            return E0 + theta[0] * (E1 + theta[1] * E2)
-        return E0 + theta[0] * E1 + theta[1] * E2
+        """``E^-1`` at ``theta`` (equal to ``E(p)^-1`` at ``theta = theta(p)``)."""
+        t1, t2 = self.t_coordinates(theta)
+        return self.einv[0] + t1 * self.einv[1] + t2 * self.einv[2]
 
     def explicit_matrix(self, theta) -> np.ndarray:
         """``[[E^-1 A, E^-1 B], [C, D]]`` at ``theta`` (multi-affine in theta)."""
@@ -245,28 +273,31 @@ def _range_of_ratio(c, lo, hi, numerator_power):
     return min(vals), max(vals)
 
 
-def exact_cover(system: AffineParameterDependentSystem, coordinates: str = "p1") -> ExactCover:
+def exact_cover(system: AffineParameterDependentSystem, coordinates: str = "tangent") -> ExactCover:
     """Exact cover of a descriptor plant whose ``E(p)`` depends on ``p1`` through one 2 x 2 block.
 
     The manipulator of (5.4.17)-(5.4.20): ``E(p) = diag(I, H(p1), I)`` with the
     inertia matrix ``H = H0 + p1 H1`` of (5.2.2)-(5.2.4), ``det H(p1) = a1 a2 -
-    a2^2 - p1^2`` (B.0.1).  See :class:`ExactCover`.
+    a2^2 - p1^2`` (B.0.1).  See :class:`ExactCover` for the coordinates.
 
-    Choice of coordinates: with ``(1/det H, p1/det H)`` (issue 10) the box
-    contains points where ``E^-1 = Einv0 + t1 adj H0 + t2 adj H1`` is singular
-    (for the manipulator ``det(t1 adj H0 + t2 adj H1) = det H0 t1^2 - t2^2``
-    vanishes at ``t2 = 1.516 t1`` inside the box): there ``u`` cannot move
-    ``q``, the vertex polytope contains non-stabilizable plants and the vertex
-    LMIs have no solution for any gamma.  With ``(1/det H, p1)`` every point of
-    the box has ``E^-1 = Einv0 + (1/det H) adj H(p1)`` with ``H(p1) > 0`` on
-    the range of ``p1``: invertible, and the cover is still exact.
+    Every point of the cover must have an invertible ``E^-1`` block
+    ``t1 adj H0 + t2 adj H1``; the matrices with this block positive (negative)
+    definite form a convex cone, so it is enough that the block is definite, of
+    one sign, at the corners of the region in the ``(t1, t2)`` plane.  For the
+    manipulator the box of issue 10's ``(1/det H, p1/det H)`` fails this: its
+    ``det(t1 adj H0 + t2 adj H1) = det H0 t1^2 - t2^2`` vanishes on
+    ``t2 = 1.516 t1`` inside the box, where ``u`` cannot move ``q`` -- the vertex
+    polytope then contains non-stabilizable plants and the vertex LMIs have no
+    solution for any gamma.
 
     Raises
     ------
     ConfigError
         If ``p1`` enters ``A, B, C, D`` or another parameter enters ``E``; if the
         ``p1``-dependent part of ``E`` is not one 2 x 2 diagonal block; if
-        ``det H(p1)`` vanishes on the range of ``p1``; unknown ``coordinates``.
+        ``det H(p1)`` vanishes on the range of ``p1``; if the cover contains a
+        singular ``E^-1``; ``"tangent"`` on a non-symmetric range or with
+        ``c1 != 0``; unknown ``coordinates``.
     """
     if coordinates not in EXACT_COVER_COORDINATES:
         raise ConfigError(f"exact_cover: coordinates must be one of {list(EXACT_COVER_COORDINATES)}, "
@@ -301,13 +332,50 @@ def exact_cover(system: AffineParameterDependentSystem, coordinates: str = "p1")
     Einv1, Einv2 = np.zeros((n, n)), np.zeros((n, n))
     Einv1[np.ix_(block, block)] = adj(H0)
     Einv2[np.ix_(block, block)] = adj(H1)
-    d_range = _range_of_ratio(c, lo, hi, 0)
+    t1_range = _range_of_ratio(c, lo, hi, 0)
     p1name = system.box.names[0]
+    tangent = (0.0, 0.0)
     if coordinates == "p1":
-        names, second = (f"1/det H", p1name), (lo, hi)
+        names, second = ("1/det H", p1name), (lo, hi)
+    elif coordinates == "p1/det":
+        names, second = ("1/det H", f"{p1name}/det H"), _range_of_ratio(c, lo, hi, 1)
     else:
-        names, second = (f"1/det H", f"{p1name}/det H"), _range_of_ratio(c, lo, hi, 1)
-    box = ParameterBox(names + tuple(system.box.names[1:]), (d_range[0], second[0]) + tuple(system.box.lower[1:]),
-                       (d_range[1], second[1]) + tuple(system.box.upper[1:]))
-    return ExactCover(system=system, box=box, coordinates_kind=coordinates, block=block, det_coefficients=c,
-                      einv=(Einv0, Einv1, Einv2))
+        if c[1] != 0 or lo != -hi or c[2] >= 0:
+            raise ConfigError("exact_cover: 'tangent' coordinates need a symmetric range |p1| <= h and "
+                              "det H = c0 - |c2| p1^2; use coordinates='p1'")
+        # t2(t1) = sqrt(c0 t1^2 - t1) (c2 = -1 scaled) is concave; its tangent at p1 = h bounds |t2|
+        h = hi
+        t1h = 1.0 / dets[1]
+        slope = (c[0] - c[2] * h * h) / (-2.0 * c[2] * h)                  # dt2/dt1 at p1 = h
+        w1 = slope
+        w0 = h * t1h - slope * t1h
+        if not w0 + w1 * t1_range[0] > 0:
+            raise ConfigError("exact_cover: the tangent trapezoid degenerates; use coordinates='p1'")
+        tangent = (float(w0), float(w1))
+        names, second = ("1/det H", f"{p1name}/(det H w)"), (-1.0, 1.0)
+    box = ParameterBox(names + tuple(system.box.names[1:]), (t1_range[0], second[0]) + tuple(system.box.lower[1:]),
+                       (t1_range[1], second[1]) + tuple(system.box.upper[1:]))
+    cover = ExactCover(system=system, box=box, coordinates_kind=coordinates, block=block, det_coefficients=c,
+                       einv=(Einv0, Einv1, Einv2), tangent=tangent)
+    # E^-1 block definite (one sign) at the corners of the region => on all of it (convex cone)
+    signs = set()
+    for corner in _corners2(box):
+        t1, t2 = cover.t_coordinates(corner)
+        ev = np.linalg.eigvalsh(t1 * adj(H0) + t2 * adj(H1))
+        signs.add(int(np.sign(ev[0])) if ev[0] * ev[-1] > 0 else 0)
+    if 0 in signs or len(signs) > 1:
+        raise ConfigError(f"exact_cover: with coordinates {coordinates!r} the cover contains points where E^-1 is "
+                          "singular (the 2 x 2 block t1 adj H0 + t2 adj H1 is not definite at every corner of "
+                          "the (t1, t2) region): u cannot move q there, the vertex plants are not "
+                          "stabilizable and the vertex LMIs are infeasible for every gamma. Use "
+                          "coordinates='tangent' or 'p1'.")
+    return cover
+
+
+def _corners2(box):
+    """The four corners of the first two coordinates of ``box`` (other coordinates at the box centre)."""
+    out = []
+    for a in (box.lower[0], box.upper[0]):
+        for b in (box.lower[1], box.upper[1]):
+            out.append(np.concatenate([[a, b], box.centre[2:]]))
+    return np.array(out)
