@@ -98,8 +98,16 @@ designs:
     weights:
       W1: {given: inverse, gain: 1.25, zeros: [-0.007, -0.007], poles: [-0.7826, -0.7826]}
       W2: {given: inverse, gain: 1.0e-4, zeros: [-1.0e+7], poles: [-10.0]}
-    synthesis:
+    measurement: [e, q_dot]  # controller inputs y: "12 states, 4 inputs and 2 outputs" (5.4.3) read as [e; q_dot]
+                             # (docs/assumptions.md 10, 33, 35; benchmarks/bench_polytopic_readings.py)
+    cover: corners         # vertices E(Pi_i)^-1 A(Pi_i) at the 8 corners of Table 5.2 (hinfgs on a descriptor psys)
+    synthesis:             # options of lmicontrol.synthesis.polytopic.polytopic_hinf
       n_verify: 20         # seeded random frozen points checked on the true descriptor plant, besides the 8 vertices
+      rs_bound: 1.0e+5     # trace R + trace S: y = [e; q_dot] is a singular problem (q_dot noise free), the
+                           # infimum 1.8692 needs R, S -> infinity; at the default 1e7 the controllers have
+                           # poles down to -6e11 and the frozen-loop norms are not computable (measured,
+                           # benchmarks/polytopic_results.md); 1e5 costs 0.3 % of gamma
+    frozen_points: 400     # seeded random frozen points of the true plant checked after the synthesis
     lpv_step:              # Figure 5.25: the LPV loop with p(t) on the spiral of Figure 5.24 (pdsimul)
       step_amplitude: [0.01, 0.01]   # rad
       t_final: 10.0
@@ -107,6 +115,21 @@ designs:
       method: trapezoidal
       iteration: newton
     nonlinear:             # Figure 5.26: (0, 0) to (30, 60) deg, p = p(x) measured
+      initial_deg: [0.0, 0.0]
+      target_deg: [30.0, 60.0]
+      t_final: 10.0
+      dt: 1.0e-3
+      method: trapezoidal
+      iteration: newton
+  manip_lpv_exact:         # beyond the thesis: exact cover of E(p)^-1 = adj E / det E (16 vertices)
+    plant: manip_lpv       # the generalized plant (weights, measurement) of designs/manip_lpv
+    cover: exact
+    exact_coordinates: tangent   # theta = (1/det H, tau, p2, p3), p1/det H = tau w(1/det H) (cases/manipulator.py)
+    synthesis:
+      n_verify: 20
+      rs_bound: 1.0e+5
+    frozen_points: 400
+    nonlinear:             # the move of Figure 5.26 with this controller
       initial_deg: [0.0, 0.0]
       target_deg: [30.0, 60.0]
       t_final: 10.0

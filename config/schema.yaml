@@ -34,6 +34,32 @@ $defs:
   weights:
     type: object
     additionalProperties: {$ref: "#/$defs/weight"}
+  manip_measurement:
+    type: array
+    minItems: 1
+    items: {enum: [e, q, q_dot, r, u_tilde]}
+  polytopic_synthesis:     # keyword options of lmicontrol.synthesis.polytopic.polytopic_hinf
+    type: object
+    properties:
+      n_verify: {type: integer, minimum: 0}
+      rs_bound: {type: number, exclusiveMinimum: 0}
+      gamma_rtol: {type: number, exclusiveMinimum: 0}
+      solver: {type: string}
+    additionalProperties: false
+  manip_run:
+    type: object
+    required: [initial_deg, target_deg, t_final, dt, method]
+    properties:
+      initial_deg: {$ref: "#/$defs/interval"}
+      target_deg: {$ref: "#/$defs/interval"}
+      t_final: {$ref: "#/$defs/positive"}
+      dt: {$ref: "#/$defs/positive"}
+      method: {enum: [trapezoidal, scipy]}
+      iteration: {enum: [fixed-point, newton]}
+      scipy_method: {enum: [Radau, BDF, LSODA]}
+      rtol: {$ref: "#/$defs/positive"}
+      atol: {$ref: "#/$defs/positive"}
+    additionalProperties: false
 
 properties:
   numerics:
@@ -120,14 +146,14 @@ properties:
     properties:
       manip_lpv:
         type: object
-        required: [weights, synthesis, lpv_step, nonlinear]
+        required: [weights, measurement, synthesis, lpv_step, nonlinear]
         properties:
           weights: {$ref: "#/$defs/weights"}
-          synthesis:
-            type: object
-            properties:
-              n_verify: {type: integer, minimum: 0}
-            additionalProperties: false
+          measurement: {$ref: "#/$defs/manip_measurement"}
+          cover: {enum: [corners, exact]}
+          exact_coordinates: {enum: [tangent, p1, p1/det]}
+          synthesis: {$ref: "#/$defs/polytopic_synthesis"}
+          frozen_points: {type: integer, minimum: 0}
           lpv_step:
             type: object
             required: [step_amplitude, t_final, dt, method]
@@ -149,6 +175,17 @@ properties:
               method: {enum: [trapezoidal, scipy]}
               iteration: {enum: [fixed-point, newton]}
             additionalProperties: false
+        additionalProperties: false
+      manip_lpv_exact:
+        type: object
+        required: [plant, cover, synthesis]
+        properties:
+          plant: {type: string}
+          cover: {enum: [corners, exact]}
+          exact_coordinates: {enum: [tangent, p1, p1/det]}
+          synthesis: {$ref: "#/$defs/polytopic_synthesis"}
+          frozen_points: {type: integer, minimum: 0}
+          nonlinear: {$ref: "#/$defs/manip_run"}
         additionalProperties: false
     additionalProperties:
       type: object

@@ -379,3 +379,447 @@ def _corners2(box):
         for b in (box.lower[1], box.upper[1]):
             out.append(np.concatenate([[a, b], box.centre[2:]]))
     return np.array(out)
+
+
+# --------------------------------------------------------------------------- problem from the config
+@dataclass(frozen=True)
+class ManipLpvOptions:
+    """Settings of a polytopic manipulator design (``designs/<id>`` of the config).
+
+    Attributes
+    ----------
+    measurement : tuple of str
+        Controller inputs (names of :data:`MEASUREMENT_SIGNALS`).
+    cover : {"corners", "exact"}
+        ``"corners"``: explicit systems at the corners of Table 5.2
+        (:func:`~lmicontrol.synthesis.polytopic.descriptor_to_polytopic`);
+        ``"exact"``: :func:`exact_cover`.
+    exact_coordinates : str
+        Coordinates of the exact cover (:data:`EXACT_COVER_COORDINATES`).
+    control_weight_on : {"u", "u_tilde"}
+        Signal weighted by ``W2``.
+    synthesis : dict
+        Keyword options of :func:`~lmicontrol.synthesis.polytopic.polytopic_hinf`.
+    frozen_points : int
+        Seeded random frozen points of the true descriptor plant checked after
+        the synthesis (besides the 8 corners of Table 5.2).
+    seed : int
+        Seed of these points and of the kernel's own random checks.
+    """
+
+    measurement: tuple = ("e",)
+    cover: str = "corners"
+    exact_coordinates: str = "tangent"
+    control_weight_on: str = "u"
+    synthesis: dict = field(default_factory=dict)
+    frozen_points: int = 400
+    seed: int = 0
+
+    def __post_init__(self):
+        if self.cover not in ("corners", "exact"):
+            raise ConfigError(f"ManipLpvOptions: cover must be 'corners' or 'exact', not {self.cover!r}")
+        if self.exact_coordinates not in EXACT_COVER_COORDINATES:
+            raise ConfigError(f"ManipLpvOptions: exact_coordinates must be one of {list(EXACT_COVER_COORDINATES)}")
+        if int(self.frozen_points) < 0:
+            raise ConfigError("ManipLpvOptions: frozen_points must be >= 0")
+        object.__setattr__(self, "measurement", tuple(self.measurement))
+
+
+@dataclass
+class ManipLpvProblem:
+    """Everything a polytopic manipulator design needs: plant, vertex data, box and options.
+
+    Attributes
+    ----------
+    design_id : str
+    system : AffineParameterDependentSystem
+        Descriptor generalized plant over the box of Table 5.2 (``p``).
+    plant : PolytopicPlant
+        Vertex plants; ``plant.box`` is the scheduling box (``p`` for the corner
+        cover, ``theta`` for the exact cover).
+    nmeas, ncon : int
+    options : ManipLpvOptions
+    cover : DescriptorCoverReport or ExactCover
+    manipulator : TwoLinkManipulator
+        The nonlinear model (for simulations and ``p(x)``).
+    time_constant : float
+        ``T`` of the pre-filter (5.4.18).
+    """
+
+    design_id: str
+    system: AffineParameterDependentSystem
+    plant: PolytopicPlant
+    nmeas: int
+    ncon: int
+    options: ManipLpvOptions
+    cover: object
+    manipulator: TwoLinkManipulator
+    time_constant: float
+
+    @property
+    def box(self) -> ParameterBox:
+        """Scheduling box of the vertex plants."""
+        return self.plant.box
+
+    @property
+    def parameter_box(self) -> ParameterBox:
+        """Box of the physical parameters ``p`` (Table 5.2)."""
+        return self.system.box
+
+    def scheduling(self, p) -> np.ndarray:
+        """Scheduling coordinates of the physical ``p``: ``p`` itself, or ``theta(p)`` of the exact cover."""
+        p = np.asarray(p, float)
+        return self.cover.coordinates(p) if isinstance(self.cover, ExactCover) else p
+
+    def frozen_plant(self, p) -> control.StateSpace:
+        """True frozen explicit plant ``(E(p)^-1 A(p), E(p)^-1 B(p), C, D)``."""
+        return self.system.state_space(p)
+
+
+def _design_section(config: dict, design_id: str) -> dict:
+    try:
+        return config["designs"][design_id]
+    except KeyError:
+        raise ConfigError(f"config has no section designs/{design_id}") from None
+
+
+def manip_lpv_problem(config: dict, design_id: str = "manip_lpv") -> ManipLpvProblem:
+    """Polytopic problem of ``designs/<design_id>`` (section 5.4.3): ``manip_lpv`` or ``manip_lpv_exact``.
+
+    Reads ``manipulator/parameters`` (Table 5.1), ``manipulator/lpv`` (Table 5.2
+    box, ``T`` of (5.4.18)) and the design section: ``cover``,
+    ``exact_coordinates``, ``synthesis``, ``frozen_points``; the weights and
+    ``measurement`` come from the section itself or, when it has a ``plant``
+    key, from the design section it names (the exact design shares the plant
+    of ``manip_lpv``).  Seed: ``numerics/random_seed``.
+
+    Raises
+    ------
+    ConfigError
+        Missing sections or invalid values.
+    """
+    section = _design_section(config, design_id)
+    plant_section = _design_section(config, section["plant"]) if "plant" in section else section
+    params = ManipulatorParameters.from_config(config["manipulator"]["parameters"])
+    lpv = config["manipulator"]["lpv"]
+    weights = {name: weight_from_spec(spec, name) for name, spec in plant_section["weights"].items()}
+    options = ManipLpvOptions(measurement=tuple(plant_section.get("measurement", ("e",))),
+                              cover=section.get("cover", "corners"),
+                              exact_coordinates=section.get("exact_coordinates", "tangent"),
+                              control_weight_on=plant_section.get("control_weight_on", "u"),
+                              synthesis=dict(section.get("synthesis", {})),
+                              frozen_points=int(section.get("frozen_points", 400)),
+                              seed=int(config["numerics"]["random_seed"]))
+    bounds = [tuple(lpv["parameter_bounds"][name]) for name in ("p1", "p2", "p3")]
+    return manip_lpv_problem_from_parts(TwoLinkManipulator(params), lpv["prefilter_time_constant"], bounds,
+                                        weights["W1"], weights["W2"], options, design_id)
+
+
+def manip_lpv_problem_from_parts(manipulator: TwoLinkManipulator, time_constant: float, bounds, W1: Weight,
+                                 W2: Weight, options: ManipLpvOptions, design_id: str = "manip_lpv") -> ManipLpvProblem:
+    """:class:`ManipLpvProblem` from explicit parts (used by :func:`manip_lpv_problem` and the benchmarks)."""
+    system, nmeas, ncon = manipulator_lpv_plant(manipulator, time_constant, bounds, W1, W2,
+                                                options.measurement, options.control_weight_on)
+    if options.cover == "corners":
+        plant, cover = descriptor_to_polytopic(system, nmeas, ncon, seed=options.seed)
+    else:
+        cover = exact_cover(system, options.exact_coordinates)
+        plant = PolytopicPlant(cover.vertex_plants(), nmeas, ncon, box=cover.box)
+    return ManipLpvProblem(design_id=design_id, system=system, plant=plant, nmeas=nmeas, ncon=ncon,
+                           options=options, cover=cover, manipulator=manipulator, time_constant=float(time_constant))
+
+
+# --------------------------------------------------------------------------- design and its checks
+@dataclass
+class ManipLpvDesign:
+    """A polytopic manipulator design and its independent checks.
+
+    Attributes
+    ----------
+    problem : ManipLpvProblem
+    result : PolytopicHinfResult
+        Vertex controllers ``K_i`` (``nmeas`` inputs, ``ncon`` outputs), ``gamma``...
+    frozen : dict
+        :func:`frozen_point_check` on the true descriptor plant.
+    quadstab : dict
+        (5.4.21) on the scheduled closed loop (:func:`quadstab_check`).
+    timings : dict
+        Seconds per step.
+    """
+
+    problem: ManipLpvProblem
+    result: object
+    frozen: dict = field(default_factory=dict)
+    quadstab: dict = field(default_factory=dict)
+    timings: dict = field(default_factory=dict)
+
+    def summary(self) -> dict:
+        """Numbers for ``results/summary.json`` (gamma, order, n_inputs, n_vertices, frozen, quadstab)."""
+        r = self.result
+        return {"gamma": float(r.gamma), "gamma_lmi": float(r.gamma_lmi), "order": int(r.order),
+                "n_inputs": int(self.problem.nmeas), "n_outputs": int(self.problem.ncon),
+                "n_vertices": int(self.problem.plant.n_vertices), "cover": self.problem.options.cover,
+                "measurement": list(self.problem.options.measurement),
+                "frozen_worst_norm": self.frozen.get("worst_norm"), "frozen_points": self.frozen.get("n_points"),
+                "frozen_all_stable": self.frozen.get("all_stable"),
+                "quadstab": bool(self.quadstab.get("certified", False)), "quadstab_margin": self.quadstab.get("margin")}
+
+
+def manip_lpv_design(problem: ManipLpvProblem, *, quadstab: bool = True) -> ManipLpvDesign:
+    """Polytopic H-infinity synthesis (section 4.2, ``hinfgs``) of a manipulator problem and its checks.
+
+    1. :func:`~lmicontrol.synthesis.polytopic.polytopic_hinf` on the vertex
+       plants (corner cover: the kernel's random checks use the true frozen
+       descriptor plant; exact cover: polytope members, which include the true
+       plant at ``theta(p)``).
+    2. :func:`frozen_point_check`: corners of Table 5.2 and
+       ``options.frozen_points`` seeded random points of the *true* descriptor
+       plant with the scheduled controller ``K(theta(p))``.
+    3. :func:`quadstab_check` (5.4.21) on the scheduled closed loop (optional).
+
+    Raises
+    ------
+    SynthesisError, VerificationError
+        From the kernel (see :func:`~lmicontrol.synthesis.polytopic.polytopic_hinf`).
+    """
+    t0 = time.perf_counter()
+    opts = dict(problem.options.synthesis)
+    opts.setdefault("seed", problem.options.seed)
+    frozen_plant = problem.frozen_plant if problem.options.cover == "corners" else None
+    result = polytopic_hinf(problem.plant, frozen_plant=frozen_plant, **opts)
+    t1 = time.perf_counter()
+    frozen = frozen_point_check(problem, result, problem.options.frozen_points, problem.options.seed)
+    t2 = time.perf_counter()
+    qs = quadstab_check(problem, result) if quadstab else {}
+    t3 = time.perf_counter()
+    return ManipLpvDesign(problem=problem, result=result, frozen=frozen, quadstab=qs,
+                          timings={"synthesis": t1 - t0, "frozen_check": t2 - t1, "quadstab": t3 - t2})
+
+
+def frozen_point_check(problem: ManipLpvProblem, result, n_points: int, seed: int = 0) -> dict:
+    """Frozen closed loops ``F_l(P_true(p), K(theta(p)))`` at the corners of Table 5.2 and ``n_points`` random points.
+
+    ``P_true(p)`` is the explicit frozen descriptor plant ``E(p)^-1 A(p)``
+    (not a polytope member), ``K`` the scheduled controller at the scheduling
+    coordinates of ``p``; each loop goes through
+    :func:`~lmicontrol.analysis.verify.verify_controller` (internal stability,
+    ``linfnorm`` cross-checked by a second method).  Points are drawn with
+    ``np.random.default_rng(seed)`` uniformly in the box of ``p``.
+
+    Returns
+    -------
+    dict
+        ``n_points`` (corners included), ``all_stable``, ``worst_norm`` (largest
+        verified norm), ``worst_p``, ``n_above_gamma`` (norm > ``result.gamma``
+        (1 + 1e-6)), ``n_norm_disagreements`` (the two norm computations differ by
+        more than ``verify_controller``'s tolerance; the larger is kept),
+        ``messages`` (up to 5), ``gamma``.
+    """
+    box = problem.parameter_box
+    rng = np.random.default_rng(seed)
+    points = list(box_corners(box)) + [box.denormalize(th) for th in box.sample_normalized(int(n_points), rng)]
+    worst, worst_p, stable, above, disagree, msgs = 0.0, None, True, 0, 0, []
+    for p in points:
+        K = result.controller_at(problem.scheduling(p))
+        try:
+            ver = verify_controller(problem.frozen_plant(p), K, problem.nmeas, problem.ncon, None,
+                                    raise_on_failure=False)
+        except (np.linalg.LinAlgError, ValueError) as exc:     # numerical breakdown of a norm computation
+            stable = stable and False
+            msgs.append(f"p = {np.round(p, 4).tolist()}: {type(exc).__name__}: {exc}")
+            continue
+        stable = stable and bool(ver["stable"])
+        if not ver["stable"]:
+            msgs.append(f"p = {np.round(p, 4).tolist()}: {ver['message']}")
+            continue
+        if ver["message"]:
+            disagree += 1
+            msgs.append(f"p = {np.round(p, 4).tolist()}: {ver['message']}")
+        norm = float(ver["verified_norm"])
+        above += norm > result.gamma * (1 + 1e-6)
+        if norm > worst:
+            worst, worst_p = norm, np.asarray(p).tolist()
+    return {"n_points": len(points), "all_stable": bool(stable), "worst_norm": worst, "worst_p": worst_p,
+            "n_above_gamma": int(above), "n_norm_disagreements": int(disagree), "messages": msgs[:5],
+            "gamma": float(result.gamma), "seed": int(seed)}
+
+
+def scheduled_closed_loop_vertices(problem: ManipLpvProblem, result):
+    """Vertex pairs ``(E_cl,i, A_cl,i)`` of the scheduled closed loop for (5.4.21).
+
+    Corner cover: the descriptor closed loop ``diag(E(p), I)``, same polytopic
+    coordinates for ``E_cl`` and ``A_cl``
+    (:func:`~lmicontrol.synthesis.polytopic.descriptor_closed_loop_vertices`);
+    the test then needs the pairwise relaxation.  Exact cover: the explicit
+    closed loop, affine in the vertex data (``B2, C2`` constant), ``E = I``:
+    ``(None, [A_cl,i])`` and the vertex test is exact; because the true plant is
+    the polytope member at ``theta(p)``, it covers the true closed loop.
+    """
+    if problem.options.cover == "corners":
+        return descriptor_closed_loop_vertices(problem.system, result, problem.nmeas, problem.ncon)
+    from ..analysis.verify import closed_loop
+    return None, [np.asarray(closed_loop(P, K, problem.nmeas, problem.ncon).A, float)
+                  for P, K in zip(problem.plant.vertices, result.vertex_controllers)]
+
+
+def quadstab_check(problem: ManipLpvProblem, result, **options) -> dict:
+    """``quadstab`` (5.4.21)-(5.4.22) on the scheduled closed loop, Lyapunov-rescaled.
+
+    Calls :func:`lmicontrol.analysis.quadratic_stability.quadratic_stability`
+    on :func:`scheduled_closed_loop_vertices` (default ``scaling="lyapunov"``;
+    ``options`` are passed on).  A failure is reported, not raised.
+
+    Returns
+    -------
+    dict
+        ``certified`` (a certificate that passed the numpy checks),
+        ``covers_polytope``, ``covers_true_plant`` (the polytope contains the true
+        scheduled loop: exact cover, or the descriptor corner form, whose
+        ``(E_cl, A_cl)`` are affine in ``p``), ``relaxation``, ``margin``,
+        ``scaled_vertex_max_eig``, ``scaled_rounding_bound``,
+        ``reference_condition``, ``status``, ``time``, ``message``.
+    """
+    from ..analysis.quadratic_stability import quadratic_stability
+    from ..errors import LmiControlError
+    Es, As = scheduled_closed_loop_vertices(problem, result)
+    t0 = time.perf_counter()
+    try:
+        qs = quadratic_stability(Es, As, **options)
+    except LmiControlError as exc:
+        return {"certified": False, "message": f"{type(exc).__name__}: {exc}", "time": time.perf_counter() - t0,
+                "closed_loop_order": int(As[0].shape[0])}
+    c = qs.certificate
+    return {"certified": bool(c["bound_ok"]), "covers_polytope": bool(qs.covers_polytope),
+            "covers_true_plant": bool(qs.covers_polytope), "relaxation": qs.relaxation, "margin": float(qs.margin),
+            "scaled_vertex_max_eig": float(c["scaled_vertex_max_eig"]),
+            "scaled_pair_max_eig": float(c["scaled_pair_max_eig"]),
+            "scaled_rounding_bound": float(c["scaled_rounding_bound"]),
+            "sampled_max_eig": float(c["sampled_max_eig"]), "sampled_stable": bool(c["sampled_stable"]),
+            "reference_condition": qs.info["reference_condition"], "scaling": qs.info["scaling"],
+            "status": qs.info["status"], "time": time.perf_counter() - t0, "message": "",
+            "closed_loop_order": int(As[0].shape[0])}
+
+
+# --------------------------------------------------------------------------- scheduled controller in simulations
+def scheduled_controller_matrices(problem: ManipLpvProblem, vertex_controllers, *, clip: bool = True):
+    """``matrices(p) -> (A_K, B_K, C_K, D_K)`` of ``K(theta(p)) = sum alpha_i(theta(p)) K_i`` at a measured ``p``.
+
+    For :class:`lmicontrol.simulation.ScheduledController` (the scheduling
+    callable returns the physical ``p = p(x)`` of section 5.4.3).  With ``clip``
+    a ``p`` outside Table 5.2's box is projected onto it first (the controller
+    is defined on the box only; callers report the excursion); ``clip=False``
+    raises :class:`ConfigError` instead.
+
+    Parameters
+    ----------
+    problem : ManipLpvProblem
+    vertex_controllers : list of control.StateSpace or tuple of stacked arrays
+        ``K_i`` in the order of the vertices, or ``(A, B, C, D)`` stacked along
+        the first axis (as cached in ``controller.npz``).
+    """
+    if isinstance(vertex_controllers, tuple):
+        A, B, C, D = (np.asarray(M, float) for M in vertex_controllers)
+    else:
+        A, B, C, D = (np.stack([np.asarray(M, float) for M in mats])
+                      for mats in zip(*[control.ssdata(K) for K in vertex_controllers]))
+    if A.shape[0] != problem.plant.n_vertices:
+        raise ConfigError(f"scheduled_controller_matrices: {A.shape[0]} vertex controllers for "
+                          f"{problem.plant.n_vertices} vertices")
+    pbox = problem.parameter_box
+    lo, hi = np.asarray(pbox.lower, float), np.asarray(pbox.upper, float)
+    sbox = problem.box
+
+    def matrices(p):
+        p = np.asarray(p, float)
+        if clip:
+            p = np.clip(p, lo, hi)
+        alpha = polytopic_coordinates(problem.scheduling(p), sbox)
+        return (np.tensordot(alpha, A, axes=1), np.tensordot(alpha, B, axes=1), np.tensordot(alpha, C, axes=1),
+                np.tensordot(alpha, D, axes=1))
+    return matrices
+
+
+def controller_input(problem: ManipLpvProblem, reference):
+    """``g(t, y)`` giving the controller its measurement from ``y = x = [q, q_dot, u_tilde]``.
+
+    Stacks the signals of ``options.measurement`` (``e = r - q``, ``q``,
+    ``q_dot``, ``r``, ``u_tilde``) in the order of the generalized plant, so the
+    loop is ``u = K(p) y`` as in the synthesis (positive feedback).
+    ``reference`` is a constant ``r`` or a callable ``r(t)``.
+    """
+    meas = problem.options.measurement
+    ref = reference if callable(reference) else (lambda t, r=np.asarray(reference, float): r)
+
+    def g(t, y):
+        r = np.asarray(ref(t), float)
+        parts = {"e": lambda: r - y[0:2], "q": lambda: y[0:2], "q_dot": lambda: y[2:4], "r": lambda: r,
+                 "u_tilde": lambda: y[4:6]}
+        return np.concatenate([parts[m]() for m in meas])
+    return g
+
+
+def manip_lpv_nonlinear(problem: ManipLpvProblem, vertex_controllers, settings: dict):
+    """Nonlinear run of Figure 5.26: manipulator + pre-filter, controller scheduled by the measured ``p(x)``.
+
+    Plant: :meth:`TwoLinkManipulator.vector_field` driven by the filtered
+    torque ``u_tilde`` (5.4.18), state ``[q, q_dot, u_tilde]``; controller
+    ``u = K(theta(p(x))) y`` with ``y`` from :func:`controller_input`
+    (reference: ``settings["target_deg"]`` from ``settings["initial_deg"]``).
+    ``p`` outside Table 5.2 is clipped for the controller and reported.
+
+    Parameters
+    ----------
+    settings : dict
+        ``initial_deg``, ``target_deg``, ``t_final``, ``dt``, ``method``,
+        ``iteration`` (``designs/<id>/nonlinear`` of the config); optional
+        ``scipy_method``, ``rtol``, ``atol``.
+
+    Returns
+    -------
+    (SimulationResult, dict)
+        The trajectory (``recorded`` = ``p(t)``) and its metrics: final error,
+        settling times (5 %), overshoot, peak torque, ``inside_design_box``,
+        ``time_outside_box_s``, ``first_exit_s``, ``p_peak``, integrator, wall time.
+    """
+    from ..simulation import ScheduledController, simulate_closed_loop
+    from ..analysis.responses import settling_time
+    T, manipulator = problem.time_constant, problem.manipulator
+    box = problem.parameter_box
+    lo, hi = np.asarray(box.lower, float), np.asarray(box.upper, float)
+    q0, target = np.deg2rad(settings["initial_deg"]), np.deg2rad(settings["target_deg"])
+    matrices = scheduled_controller_matrices(problem, vertex_controllers)
+    controller = ScheduledController(matrices, lambda t, x, y: manipulator.scheduling_parameters(x[:4]),
+                                     name=f"{problem.design_id} K(p)")
+
+    def plant(t, x, u):
+        return np.concatenate([manipulator.vector_field(x[:4], x[4:]), (np.asarray(u, float) - x[4:]) / T])
+
+    extra = {k: settings[k] for k in ("scipy_method", "rtol", "atol", "max_step") if k in settings}
+    t0 = time.perf_counter()
+    res = simulate_closed_loop(plant, controller, x0=np.concatenate([q0, np.zeros(4)]), t_final=settings["t_final"],
+                               output=lambda t, x: x, controller_input=controller_input(problem, target),
+                               method=settings["method"], dt=settings["dt"],
+                               iteration=settings.get("iteration", "fixed-point"),
+                               record=lambda t, x, y: manipulator.scheduling_parameters(x[:4]),
+                               admissible=lambda t, x, y: bool(np.all(
+                                   np.abs(box.normalize(manipulator.scheduling_parameters(x[:4]))) <= 1.0)),
+                               **extra)
+    wall = time.perf_counter() - t0
+    q = np.rad2deg(res.x[:2])
+    goal, start = np.rad2deg(target), np.rad2deg(q0)
+    outside = ~np.asarray(res.admissible, bool)
+    dt_out = float(res.t[1] - res.t[0])
+    metrics = {
+        "final_error_deg": (q[:, -1] - goal).tolist(),
+        "settling_time_s": [settling_time(res.t, q[i], goal[i], band=0.05) for i in range(2)],
+        "overshoot_percent": [float(100 * np.max((q[i] - goal[i]) * np.sign(goal[i] - start[i]))
+                                    / abs(goal[i] - start[i])) for i in range(2)],
+        "peak_torque": float(np.max(np.abs(res.u))),
+        "inside_design_box": bool(not outside.any()),
+        "time_outside_box_s": float(np.sum(outside) * dt_out),
+        "first_exit_s": float(res.t[np.argmax(outside)]) if outside.any() else None,
+        "p_peak": np.max(np.abs(np.asarray(res.recorded)), axis=1).tolist(),
+        "integrator": res.stats.method, "steps": int(res.stats.n_steps), "wall_time_s": wall,
+    }
+    return res, metrics
+
