@@ -199,3 +199,9 @@ designs:
       times:   [0.0, 0.15, 0.30, 0.45, 0.60, 0.75]   # s
       Z_alpha: [0.6, 3.9, 3.9, 0.6, 0.6, 2.25]
       M_alpha: [5.0, 100.0, 5.0, 5.0, 100.0, 50.0]
+  missile_poly:            # polytopic counterpart of missile_gs (chapter 7 compares with its reference [3])
+    plant: missile_gs      # weights, simulation settings and trajectories of designs/missile_gs
+    frequency_scale: 100.0 # s -> s/100 before the LMIs, undone on the controllers (as missile_gs)
+    synthesis:
+      n_verify: 20
+    frozen_points: 200     # seeded random frozen points of the box checked after the synthesis

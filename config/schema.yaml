@@ -187,6 +187,16 @@ properties:
           frozen_points: {type: integer, minimum: 0}
           nonlinear: {$ref: "#/$defs/manip_run"}
         additionalProperties: false
+      missile_poly:
+        type: object
+        required: [plant, synthesis]
+        properties:
+          plant: {type: string}
+          frequency_scale: {$ref: "#/$defs/positive"}
+          synthesis: {$ref: "#/$defs/polytopic_synthesis"}
+          frozen_points: {type: integer, minimum: 0}
+          balance_weights: {type: boolean}
+        additionalProperties: false
     additionalProperties:
       type: object
       properties:
