@@ -54,6 +54,7 @@ library offers ``quadstab``.
 """
 from __future__ import annotations
 
+import math
 import time
 import warnings
 from dataclasses import dataclass, field
@@ -95,10 +96,11 @@ class QuadraticStabilityResult:
         ``sampled_stable``: all ``E(a)^-1 A(a)`` Hurwitz there;
         ``scaled_vertex_max_eig``, ``scaled_pair_max_eig``, ``scaled_Q_min_eig``:
         the same checks in the coordinates of the solve (congruent, hence
-        equivalent); ``scaled_rounding_bound``: estimate ``2 n eps ||A~|| ||Q~||
-        ||E~||`` of the rounding error of the computed ``F~_ii`` -- the
-        certificate requires ``F~_ii <= -scaled_rounding_bound I`` (and the pair
-        bound with the same allowance), ``bound_ok``; ``rounding_bound``: the
+        equivalent), computed exactly from the double data and then rounded
+        (:func:`_certified_max_eig`); ``scaled_rounding_bound``: the largest
+        error bound of those eigenvalues -- ``bound_ok`` requires every ``max eig
+        + bound`` to satisfy the vertex (and pair) conditions; ``rounding_bound``: a
+        normwise estimate ``n eps ||A|| ||Q|| ||E||`` for the
         same estimate for the original-coordinate ``F_ii``, relative to
         ``max ||F_ii||`` (for stiff loops it exceeds ``|vertex_max_eig|``: the
         original-coordinate numbers are then reported, not relied on).
@@ -280,29 +282,28 @@ def quadratic_stability(E_vertices, A_vertices, *, relaxation: str = "auto", sol
                         "gives a vertex-only test that is not a proof)" if relaxation == "pairwise" else "") + ".")
 
     # ---------------------------------------------------------------- numpy certificate (coordinates of the solve)
+    # F~ recomputed exactly from the original data and the (double) L, T, Q~, then rounded: each check is
+    # "max eig + radius < 0" (see _certified_max_eig)
     Qt = _sym(Qv.value)
     qmin = float(np.linalg.eigvalsh(Qt).min())
-    Fv = [lyapunov_derivative(A, E, Qt) for A, E in zip(At, Et)]
-    vmax = max(float(np.linalg.eigvalsh(F).max()) for F in Fv)
-    pmax = -np.inf
+    pairs = [(i, i) for i in range(N)]
     if relaxation == "pairwise":
-        for i in range(N):
-            for k in range(i + 1, N):
-                M = At[i] @ Qt @ Et[k].T + At[k] @ Qt @ Et[i].T
-                pmax = max(pmax, float(np.linalg.eigvalsh(M + M.T).max()))
-    # rounding error of the computed F~ (products of the scaled data; Higham-style n eps |A||Q||E| estimate)
-    qnorm = float(np.linalg.norm(Qt, 2))
-    rnd = 2 * n * np.finfo(float).eps * qnorm * max(np.linalg.norm(A, 2) * np.linalg.norm(E, 2)
-                                                     for A, E in zip(At, Et))
+        pairs += [(i, k) for i in range(N) for k in range(i + 1, N)]
+    checks = _certified_max_eig(As, Es, L, T, Qt, pairs)
+    vmax = max(checks[(i, i)][0] for i in range(N))
+    rnd = max(r for _, r in checks.values())
+    pmax = max((checks[pk][0] for pk in pairs[N:]), default=-np.inf)
+    vworst = max(checks[(i, i)][0] + checks[(i, i)][1] for i in range(N))          # guaranteed upper bound
+    pworst = max((checks[pk][0] + checks[pk][1] for pk in pairs[N:]), default=-np.inf)
     # Q~ > 0 follows from F~ < 0 at a Hurwitz vertex (Lyapunov); it is checked as well
     if relaxation == "pairwise":
-        bound_ok = qmin > 0 and vmax < -rnd and (N == 1 or max(pmax + rnd, 0.0) < 2 * (-vmax - rnd) / (N - 1))
+        bound_ok = qmin > 0 and vworst < 0 and (N == 1 or max(pworst, 0.0) < 2 * (-vworst) / (N - 1))
     else:
-        bound_ok = qmin > 0 and vmax < -rnd
+        bound_ok = qmin > 0 and vworst < 0
     if not bound_ok:
         raise SolverError(
             f"quadratic_stability: the solver's point fails the numpy certificate (min eig Q {qmin:.3g}, "
-            f"worst vertex {vmax:.3g}, worst pair {pmax:.3g}, rounding estimate {rnd:.3g}); numerical trouble, "
+            f"worst vertex {vmax:.3g}, worst pair {pmax:.3g}, rounding bound {rnd:.3g}); numerical trouble, "
             "the result is not trusted. Try scaling='lyapunov' or another solver.")
     Q = _sym(T @ Qt @ T.T)                                                  # back to the original coordinates
     Q = Q / np.linalg.norm(Q, 2)
@@ -326,6 +327,73 @@ def quadratic_stability(E_vertices, A_vertices, *, relaxation: str = "auto", sol
                 sampled_max_eig=smax, sampled_stable=bool(sstable), n_check=int(n_check) if N > 1 else 0)
     return QuadraticStabilityResult(Q=Q, margin=tval, relaxation=relaxation, covers_polytope=bool(covers),
                                     certificate=cert, info=info)
+
+
+def _exact(X):
+    """``X`` (float array) as an exact dyadic matrix ``(M, e)``: ``X = M 2^e`` with ``M`` Python integers."""
+    X = np.asarray(X, float)
+    mant = np.zeros(X.shape, dtype=object)
+    exps = np.zeros(X.shape, dtype=int)
+    for idx, x in np.ndenumerate(X):
+        m, ex = math.frexp(float(x))
+        mant[idx], exps[idx] = int(m * 2 ** 53), ex - 53
+    nz = X != 0
+    e0 = int(exps[nz].min()) if nz.any() else 0
+    M = np.zeros(X.shape, dtype=object)
+    for idx in zip(*np.nonzero(nz)):
+        M[idx] = mant[idx] << int(exps[idx] - e0)
+    return M, e0
+
+
+def _emul(X, Y):
+    return np.dot(X[0], Y[0]), X[1] + Y[1]
+
+
+def _eadd(X, Y):
+    e = min(X[1], Y[1])
+    return (X[0] * (1 << (X[1] - e)) + Y[0] * (1 << (Y[1] - e))), e
+
+
+def _efloat(X):
+    """Correctly rounded float array of an exact dyadic matrix."""
+    M, e = X
+    out = np.empty(M.shape)
+    for idx, m in np.ndenumerate(M):
+        out[idx] = float(m * (1 << e)) if e >= 0 else int(m) / (1 << -e)
+    return out
+
+
+def _certified_max_eig(As, Es, L, T, Qt, pairs):
+    """Largest eigenvalue of ``F~_ik`` computed exactly, and a bound on the error of that eigenvalue.
+
+    ``F~_ik = A~_i Q~ E~_k^T + A~_k Q~ E~_i^T + transpose`` with ``A~ = L A T``,
+    ``E~ = L E T`` (``F~_ii = A~_i Q~ E~_i^T + E~_i Q~ A~_i^T``) is congruent to
+    the original-coordinate condition for ``Q = T Q~ T^T``, so its sign proves
+    (5.4.21) for the *given* ``A_i, E_i``.  Forming ``A~`` in floating point
+    loses up to five decades to cancellation on the stiff loops of section
+    5.4.3 (entries ``|L||A||T|`` of 1e9 for ``|L A T|`` of 1e4), more than the
+    margin, so ``F~`` is computed *exactly* in integer arithmetic from the
+    double data (every double is a dyadic rational) and only then rounded; the
+    radius ``(n + 2) eps/2 ||F~||`` covers that rounding and ``eigvalsh``
+    (backward stable).  Hand-written: numpy has no exact matrix product, and
+    these products are small (n <= a few dozen).
+    Returns ``{(i, k): (max_eig, radius)}``.
+    """
+    u = np.finfo(float).eps / 2
+    n = Qt.shape[0]
+    Lx, Tx, Qx = _exact(L), _exact(T), _exact(_sym(Qt))
+    At = [_emul(_emul(Lx, _exact(A)), Tx) for A in As]
+    Et = [_emul(_emul(Lx, _exact(E)), Tx) for E in Es]
+    EtT = [(M.T, e) for M, e in Et]
+    out = {}
+    for i, k in pairs:
+        M = _emul(_emul(At[i], Qx), EtT[k])
+        if i != k:
+            M = _eadd(M, _emul(_emul(At[k], Qx), EtT[i]))
+        F = _efloat(_eadd(M, (M[0].T, M[1])))
+        fn = float(np.linalg.norm(F, 2))
+        out[(i, k)] = (float(np.linalg.eigvalsh(_sym(F)).max()), (n + 2) * u * fn)
+    return out
 
 
 def _solve(prob, solver):
