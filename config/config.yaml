@@ -201,7 +201,9 @@ designs:
       M_alpha: [5.0, 100.0, 5.0, 5.0, 100.0, 50.0]
   missile_poly:            # polytopic counterpart of missile_gs (chapter 7 compares with its reference [3])
     plant: missile_gs      # weights, simulation settings and trajectories of designs/missile_gs
-    frequency_scale: 100.0 # s -> s/100 before the LMIs, undone on the controllers (as missile_gs)
+    frequency_scale: 10.0  # s -> s/10 before the LMIs, undone on the controllers; measured (gamma, fastest
+                           # controller pole): 1 -> 0.2007, -9.5e4; 10 -> 0.1667, -1.3e4; 100 (missile_gs's
+                           # value) -> 0.1899, -1.0e8 and unstable controller poles; 1000 -> 0.1685, -8.4e7
     synthesis:
       n_verify: 20
     frozen_points: 200     # seeded random frozen points of the box checked after the synthesis

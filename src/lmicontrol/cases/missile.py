@@ -257,26 +257,35 @@ def missile_poly_frozen_check(problem: MissilePolyProblem, vertex_controllers, g
     Returns
     -------
     dict
-        ``n_points``, ``all_stable``, ``all_ok`` (norm <= gamma (1 + 1e-6)
-        everywhere), ``worst_norm``, ``worst_p``, ``messages`` (up to 5).
+        ``n_points``, ``all_stable``, ``worst_norm`` (largest verified norm),
+        ``worst_p``, ``n_above_gamma`` (norm > gamma (1 + 1e-6)),
+        ``n_norm_disagreements`` (linfnorm and the second method differ by more
+        than ``verify_controller``'s tolerance; the larger value is kept),
+        ``messages`` (up to 5), ``gamma``, ``seed``.
     """
     box = problem.box
     rng = np.random.default_rng(seed)
     points = list(box_corners(box)) + [box.denormalize(th) for th in box.sample_normalized(int(n_points), rng)]
-    worst, worst_p, stable, ok, msgs = 0.0, None, True, True, []
+    worst, worst_p, stable, above, disagree, msgs = 0.0, None, True, 0, 0, []
     for p in points:
         alpha = polytopic_coordinates(p, box)
         K = _combination(vertex_controllers, alpha)
-        ver = verify_controller(problem.system.state_space(p), K, problem.nmeas, problem.ncon, gamma,
+        ver = verify_controller(problem.system.state_space(p), K, problem.nmeas, problem.ncon, None,
                                 raise_on_failure=False)
         stable = stable and bool(ver["stable"])
-        ok = ok and bool(ver["ok"])
-        if ver["message"]:
+        if not ver["stable"]:
             msgs.append(f"p = {np.round(p, 4).tolist()}: {ver['message']}")
-        if np.isfinite(ver["verified_norm"]) and ver["verified_norm"] > worst:
-            worst, worst_p = float(ver["verified_norm"]), np.asarray(p).tolist()
-    return {"n_points": len(points), "all_stable": bool(stable), "all_ok": bool(ok), "worst_norm": worst,
-            "worst_p": worst_p, "messages": msgs[:5], "gamma": float(gamma), "seed": int(seed)}
+            continue
+        if ver["message"]:
+            disagree += 1
+            msgs.append(f"p = {np.round(p, 4).tolist()}: {ver['message']}")
+        norm = float(ver["verified_norm"])
+        above += norm > gamma * (1 + 1e-6)
+        if norm > worst:
+            worst, worst_p = norm, np.asarray(p).tolist()
+    return {"n_points": len(points), "all_stable": bool(stable), "worst_norm": worst, "worst_p": worst_p,
+            "n_above_gamma": int(above), "n_norm_disagreements": int(disagree), "messages": msgs[:5],
+            "gamma": float(gamma), "seed": int(seed)}
 
 
 def _combination(systems, alpha):
