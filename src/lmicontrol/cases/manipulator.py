@@ -49,7 +49,8 @@ __all__ = [
     "MEASUREMENT_SIGNALS", "ManipLpvOptions", "ManipLpvProblem", "ExactCover", "ManipLpvDesign",
     "manipulator_lpv_plant", "exact_cover", "manip_lpv_problem", "manip_lpv_design", "frozen_point_check",
     "scheduled_closed_loop_vertices", "scheduled_controller_matrices", "controller_input",
-    "manip_lpv_nonlinear",
+    "nonlinear_closed_loop_jacobian", "manip_lpv_nonlinear", "quadstab_check", "manip_lpv_problem_from_parts",
+    "EXACT_COVER_COORDINATES",
 ]
 
 #: Signals the controller of the 5.4.3 plant can be fed (``designs/<id>/measurement``).
@@ -758,7 +759,46 @@ def controller_input(problem: ManipLpvProblem, reference):
     return g
 
 
-def manip_lpv_nonlinear(problem: ManipLpvProblem, vertex_controllers, settings: dict):
+def nonlinear_closed_loop_jacobian(problem: ManipLpvProblem, matrices, reference):
+    """``jac(t, z)`` of the nonlinear scheduled loop of :func:`manip_lpv_nonlinear`, ``z = [x, x_K]``.
+
+    The controller-state columns are exact (``d x_K'/d x_K = A_K(p)``,
+    ``d u_tilde'/d x_K = C_K(p) / T``, the manipulator rows do not depend on
+    ``x_K``); the 6 plant-state columns (through ``f(x)``, ``p(x)`` and ``y``) are
+    forward differences.  Forward differences over the controller columns --
+    what ``solve_ivp`` does without ``jac`` -- are the problem: the stiff
+    controller rows (``|A_K|`` up to 1e7) make BDF/Radau crawl (measured: 46 000
+    steps and 27 000 Jacobians for 3 s, against 300 steps and 3 Jacobians with
+    this one; ``benchmarks/simulation_results.md``).
+    """
+    robot, T = problem.manipulator, problem.time_constant
+    g = controller_input(problem, reference)
+
+    def field(t, z):
+        x, xk = z[:6], z[6:]
+        A, B, C, D = matrices(robot.scheduling_parameters(x[:4]))
+        y = g(t, x)
+        u = C @ xk + D @ y
+        return np.concatenate([robot.vector_field(x[:4], x[4:]), (u - x[4:]) / T, A @ xk + B @ y])
+
+    def jac(t, z):
+        z = np.asarray(z, float)
+        J = np.empty((z.size, z.size))
+        A, _, C, _ = matrices(robot.scheduling_parameters(z[:4]))
+        f0 = field(t, z)
+        for j in range(6):
+            h = 1e-7 * max(1.0, abs(z[j]))
+            zz = z.copy()
+            zz[j] += h
+            J[:, j] = (field(t, zz) - f0) / h
+        J[:6, 6:] = 0.0
+        J[4:6, 6:] = C / T
+        J[6:, 6:] = A
+        return J
+    return jac
+
+
+def manip_lpv_nonlinear(problem: ManipLpvProblem, vertex_controllers, settings: dict, *, jacobian: bool = True):
     """Nonlinear run of Figure 5.26: manipulator + pre-filter, controller scheduled by the measured ``p(x)``.
 
     Plant: :meth:`TwoLinkManipulator.vector_field` driven by the filtered
@@ -773,6 +813,11 @@ def manip_lpv_nonlinear(problem: ManipLpvProblem, vertex_controllers, settings: 
         ``initial_deg``, ``target_deg``, ``t_final``, ``dt``, ``method``,
         ``iteration`` (``designs/<id>/nonlinear`` of the config); optional
         ``scipy_method``, ``rtol``, ``atol``.
+
+    jacobian : bool
+        Pass :func:`nonlinear_closed_loop_jacobian` to the integrator (Newton
+        iteration of the trapezoidal rule, ``jac`` of ``solve_ivp``); False: the
+        integrators' own forward differences.
 
     Returns
     -------
@@ -795,6 +840,8 @@ def manip_lpv_nonlinear(problem: ManipLpvProblem, vertex_controllers, settings: 
         return np.concatenate([manipulator.vector_field(x[:4], x[4:]), (np.asarray(u, float) - x[4:]) / T])
 
     extra = {k: settings[k] for k in ("scipy_method", "rtol", "atol", "max_step") if k in settings}
+    if jacobian:
+        extra["jacobian"] = nonlinear_closed_loop_jacobian(problem, matrices, target)
     t0 = time.perf_counter()
     res = simulate_closed_loop(plant, controller, x0=np.concatenate([q0, np.zeros(4)]), t_final=settings["t_final"],
                                output=lambda t, x: x, controller_input=controller_input(problem, target),
