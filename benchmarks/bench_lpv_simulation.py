@@ -30,6 +30,7 @@ from __future__ import annotations
 import argparse
 import os
 import platform
+import sys
 import time
 from dataclasses import replace
 from pathlib import Path
@@ -53,6 +54,8 @@ def run(problem, K, settings, repeat=1, jacobian=True):
         t0 = time.perf_counter()
         out = manip_lpv_nonlinear(problem, K, settings, jacobian=jacobian)
         best = min(best, time.perf_counter() - t0)
+    print(f"  ... {settings.get('method')} {settings.get('scipy_method', settings.get('iteration'))} "
+          f"dt {settings.get('dt')} t_final {settings.get('t_final')}: {best:.2f} s", file=sys.stderr, flush=True)
     return out[0], out[1], best
 
 
@@ -77,12 +80,14 @@ def main(argv=None):
     print(f"{args.design}: 10 s nonlinear run (0, 0) -> (30, 60) deg; controller poles "
           f"{poles.real.min():.3g} ... {poles.real.max():.3g} rad/s; "
           f"{platform.processor() or platform.machine()}, Python {platform.python_version()}\n")
-    ref, _, t_ref = run(problem, K, dict(base, method="scipy", scipy_method="Radau", rtol=1e-10, atol=1e-12))
+    # atol below ~1e-9 is under the rounding noise of the stiff controller rows (|A_K x_K| ~ 1e7 cancelling):
+    # Radau then crawls (measured: 7400 steps for 1 s at atol 1e-10, 680 at 1e-9)
+    ref, _, t_ref = run(problem, K, dict(base, method="scipy", scipy_method="Radau", rtol=1e-10, atol=1e-9))
 
     def err(res):
         return float(np.rad2deg(np.max(np.abs(res.x[:2] - ref.x[:2]))))
 
-    rows = [("scipy Radau, rtol 1e-10 / atol 1e-12 (reference)", ref, t_ref, 0.0)]
+    rows = [("scipy Radau, rtol 1e-10 / atol 1e-9 (reference)", ref, t_ref, 0.0)]
     cases = [("scipy BDF, rtol 1e-6 / atol 1e-8, semi-analytic Jacobian",
               dict(base, method="scipy", scipy_method="BDF", rtol=1e-6, atol=1e-8), True),
              ("scipy Radau, rtol 1e-6 / atol 1e-8, semi-analytic Jacobian",
