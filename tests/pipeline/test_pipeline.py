@@ -191,8 +191,9 @@ def test_a_second_run_does_nothing(built):
 
 
 # The jobs that depend on synthesis/polytopic.py: the script importing it, and what uses its outputs.
-POLYTOPIC_DEPENDANTS = {"polytopic_synthesis": 1, "manip_lpv_simulation": 2, "plot_manip_lpv": 2, "summary": 1,
-                        "reproduction_report": 1, "all": 1}
+# the LPV nonlinear run also feeds the comparison of Figure 5.27
+POLYTOPIC_DEPENDANTS = {"polytopic_synthesis": 1, "manip_lpv_simulation": 2, "plot_manip_lpv": 2, "plot_fig5_27": 1,
+                        "summary": 1, "reproduction_report": 1, "all": 1}
 
 
 def test_editing_a_library_file_reruns_exactly_its_dependants(built):
@@ -225,8 +226,8 @@ def test_changing_a_config_section_reruns_exactly_its_readers(built):
     j = text.index("      t_final: 10.0\n", i)
     try:
         cfg.write_text(text[:j] + "      t_final: 9.0\n" + text[j + len("      t_final: 10.0\n"):])
-        assert dry_run_jobs(built) == {"manip_lpv_simulation": 1, "plot_manip_lpv": 1, "summary": 1,
-                                       "reproduction_report": 1, "all": 1}
+        assert dry_run_jobs(built) == {"manip_lpv_simulation": 1, "plot_manip_lpv": 1, "plot_fig5_27": 1,
+                                       "summary": 1, "reproduction_report": 1, "all": 1}
     finally:
         cfg.write_text(text)
     assert dry_run_jobs(built) == {}
