@@ -270,10 +270,17 @@ def test_unknown_figure_name_is_a_clear_error(tmp_path):
     assert proc.returncode != 0
     assert "unknown figure 'fig9_99'" in proc.stdout + proc.stderr
     assert "fig6_2" in proc.stdout + proc.stderr          # the message lists the figures that exist
-    proc = run_snakemake(workspace, "fig5_13", check=False)   # a planned figure, not built yet
+    # a figure of the thesis's list that is not built: every figure is built now, so mark one as planned
+    registry = workspace / "config" / "figures.yaml"
+    text = registry.read_text(encoding="utf-8")
+    entry = "  fig6_2: {number: '6.2', kind: computed, status: implemented, "
+    assert entry in text
+    registry.write_text(text.replace(entry, "  fig6_2: {number: '6.2', kind: computed, status: planned, "),
+                        encoding="utf-8")
+    proc = run_snakemake(workspace, "fig6_2", check=False)
     assert proc.returncode != 0
     assert "does not build" in proc.stdout + proc.stderr
-    assert not (workspace / "fig9_99").exists() and not (workspace / "fig5_13").exists()
+    assert not (workspace / "fig9_99").exists() and not (workspace / "fig6_2").exists()
 
 
 def test_bad_config_fails_before_writing_anything(tmp_path):
