@@ -30,12 +30,16 @@ validate(config, "config/schema.yaml")
 check_config(config, case_checks())
 
 # Environment of every job: pinned BLAS threads (multithreaded reductions are not
-# bitwise reproducible), fixed hash seed and timestamp epoch, and the library on
-# the path even when it is not pip-installed.
+# bitwise reproducible), fixed hash seed and timestamp epoch, the library on the
+# path even when it is not pip-installed, and matplotlib's config and font cache
+# in this working directory: the shared ~/.cache/matplotlib can hold a font list
+# written by another matplotlib (measured: one without matplotlib's own fonts, so
+# figures took Debian's DejaVu files and lost the STIX glyphs of mathtext).
 _threads = str(config["numerics"]["blas_threads"])
 _job_environment = {name: _threads for name in
                     ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "BLIS_NUM_THREADS")}
 _job_environment.update(PYTHONHASHSEED="0", SOURCE_DATE_EPOCH="0",
+                        MPLCONFIGDIR=str(Path.cwd() / ".snakemake" / "matplotlib"),
                         PYTHONPATH=os.pathsep.join(filter(None, [str(Path(workflow.basedir) / "src"),
                                                                  os.environ.get("PYTHONPATH")])))
 os.environ.update(_job_environment)

@@ -55,7 +55,7 @@ def interrupt_mid_job(workspace, log_path) -> None:
     stay marked incomplete (the state of issue 12: IncompleteFilesException on the next run).
 
     So that the interrupt lands while the job runs whatever the machine's load, the job's script is
-    paused (SIGSTOP) when the interrupt is sent and resumed (SIGCONT) two seconds later.
+    paused (SIGSTOP) until Snakemake has acted on the interrupt, then resumed (SIGCONT).
     """
     with open(log_path, "w") as log:
         proc = subprocess.Popen(snakemake_command(workspace, TARGET), cwd=workspace, stdout=log,
@@ -69,8 +69,15 @@ def interrupt_mid_job(workspace, log_path) -> None:
             time.sleep(0.02)
         for job in jobs:
             job.suspend()
-        proc.send_signal(signal.SIGINT)
-        time.sleep(2.0)                  # Snakemake is stopping: it waits for the running job
+        # Snakemake acts on the interrupt when its main thread next runs Python code: repeat it until
+        # Snakemake says it is stopping (it then waits for the running job)
+        for _ in range(30):
+            proc.send_signal(signal.SIGINT)
+            time.sleep(1.0)
+            if "Terminating processes on user request" in log_path.read_text():
+                break
+        else:
+            raise AssertionError(f"Snakemake ignored SIGINT: {log_path.read_text()[-2000:]}")
         for job in jobs:
             job.resume()
         proc.wait(timeout=300)
