@@ -34,6 +34,7 @@ import sys
 import time
 from dataclasses import replace
 from pathlib import Path
+from types import SimpleNamespace
 
 for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
@@ -64,6 +65,7 @@ def main(argv=None):
     ap.add_argument("--design", default="manip_lpv")
     ap.add_argument("--controller", default=None, help="npz with stacked vertex A, B, C, D")
     ap.add_argument("--repeat", type=int, default=1)
+    ap.add_argument("--reference-cache", default=None, help="npz to store / reuse the Radau reference run")
     args = ap.parse_args(argv)
     config = load_config(CONFIG)
     problem = manip_lpv_problem(config, args.design)
@@ -82,10 +84,20 @@ def main(argv=None):
           f"{platform.processor() or platform.machine()}, Python {platform.python_version()}\n")
     # atol below ~1e-9 is under the rounding noise of the stiff controller rows (|A_K x_K| ~ 1e7 cancelling):
     # Radau then crawls (measured: 7400 steps for 1 s at atol 1e-10, 680 at 1e-9)
-    ref, _, t_ref = run(problem, K, dict(base, method="scipy", scipy_method="Radau", rtol=1e-10, atol=1e-9))
+    ref_settings = dict(base, method="scipy", scipy_method="Radau", rtol=1e-10, atol=1e-9)
+    if args.reference_cache and Path(args.reference_cache).exists():
+        with np.load(args.reference_cache) as data:
+            ref = SimpleNamespace(t=data["t"], x=data["x"], stats=SimpleNamespace(n_steps=int(data["n_steps"])))
+            t_ref = float(data["wall"])
+    else:
+        ref, _, t_ref = run(problem, K, ref_settings)
+        if args.reference_cache:
+            np.savez(args.reference_cache, t=ref.t, x=ref.x, n_steps=ref.stats.n_steps, wall=t_ref)
 
     def err(res):
-        return float(np.rad2deg(np.max(np.abs(res.x[:2] - ref.x[:2]))))
+        """max |q - q_ref| on the reference's 1 ms grid (finer trapezoidal grids contain it)."""
+        q = np.vstack([np.interp(ref.t, res.t, res.x[i]) for i in range(2)])
+        return float(np.rad2deg(np.max(np.abs(q - ref.x[:2]))))
 
     rows = [("scipy Radau, rtol 1e-10 / atol 1e-9 (reference)", ref, t_ref, 0.0)]
     cases = [("scipy BDF, rtol 1e-6 / atol 1e-8, semi-analytic Jacobian",
@@ -100,14 +112,15 @@ def main(argv=None):
     target = rows[1][3]
     for dt in (5e-4, 2.5e-4, 1e-4, 5e-5, 2.5e-5):
         res, _, t = run(problem, K, dict(base, dt=dt), 1, True)
-        rows.append((f"trapezoidal/Newton, dt = {dt:g} (accuracy of BDF?)", res, t, err(res)))
+        rows.append((f"trapezoidal/Newton, dt = {dt:g} (first dt with an error <= BDF's)", res, t, err(res)))
         if rows[-1][3] <= target:
             break
     # the thesis's fixed-point iteration: largest converging dt on a 5 ms run, cost extrapolated to 10 s
     fp = None
     for dt in (1e-5, 1e-6, 1e-7, 5e-8):
         try:
-            res, _, t = run(problem, K, dict(base, dt=dt, t_final=5e-3, iteration="fixed-point"), 1, False)
+            with np.errstate(all="ignore"):                 # the diverging iterations overflow
+                res, _, t = run(problem, K, dict(base, dt=dt, t_final=5e-3, iteration="fixed-point"), 1, False)
         except SimulationError:
             continue
         fp = (dt, t * 10.0 / 5e-3)
