@@ -18,6 +18,7 @@ from __future__ import annotations
 import argparse
 import os
 import platform
+import re
 import time
 from pathlib import Path
 
@@ -81,7 +82,11 @@ def main(argv=None):
                                                    options, key)
             d = manip_lpv_design(problem, quadstab=False)
         except Exception as exc:                     # report the failure, keep benchmarking
-            print(f"| {text} | | | failed: {type(exc).__name__}: {str(exc)[:160]} | | | | | "
+            # a VerificationError names the levels it tried: the first is gamma_lmi (1 + gamma_rtol)
+            level = re.search(r"gamma = ([0-9.eE+-]+):", str(exc))
+            lmi = (f"{float(level.group(1)) / (1 + synthesis.get('gamma_rtol', 1e-3)):.5g} (from the first "
+                   "verification level)") if level else ""
+            print(f"| {text} | | | {lmi} | failed: {type(exc).__name__}: {str(exc)[:150]} | | | | "
                   f"{time.perf_counter() - t0:.0f} |", flush=True)
             continue
         r = d.result
