@@ -34,9 +34,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import control
-import scipy.linalg as sla
 
-from ..errors import ConfigError, InfeasibleError, SolverError
+from ..errors import ConfigError
 from ..lft import AffineParameterDependentSystem, ParameterBox
 from ..models.manipulator import ManipulatorParameters, TwoLinkManipulator
 from ..weights import Weight, weight_from_spec
@@ -626,7 +625,7 @@ def frozen_point_check(problem: ManipLpvProblem, result, n_points: int, seed: in
             ver = verify_controller(problem.frozen_plant(p), K, problem.nmeas, problem.ncon, None,
                                     raise_on_failure=False)
         except (np.linalg.LinAlgError, ValueError) as exc:     # numerical breakdown of a norm computation
-            stable = stable and False
+            stable = False
             msgs.append(f"p = {np.round(p, 4).tolist()}: {type(exc).__name__}: {exc}")
             continue
         stable = stable and bool(ver["stable"])

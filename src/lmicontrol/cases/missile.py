@@ -25,7 +25,7 @@ from ..lft import AffineParameterDependentSystem, ParameterBox
 from ..models.missile import MissileModel
 from ..weights import Weight, weight_from_spec
 from ..analysis.verify import verify_controller
-from ..synthesis.polytopic import (PolytopicHinfResult, PolytopicPlant, box_corners, parameter_box,
+from ..synthesis.polytopic import (PolytopicHinfResult, PolytopicPlant, box_corners,
                                    polytopic_coordinates, polytopic_hinf, polytopic_plant_from_affine)
 
 __all__ = ["MissilePolyOptions", "MissilePolyProblem", "MissilePolyDesign", "missile_polytopic_plant",
