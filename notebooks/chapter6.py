@@ -25,12 +25,11 @@
 # %%
 import numpy as np
 
-from guide import CONFIG, ROOT, result, show_figures, show_remaining_figures, weights_table, table
+from guide import CONFIG, ROOT, frozen_lft_check, result, show_figures, show_remaining_figures, weights_table, table
 from lmicontrol import io
 from lmicontrol.analysis.norms import hinf_norm, spectral_abscissa
 from lmicontrol.cases import design_weights
 from lmicontrol.interconnect import closed_loop
-from lmicontrol.lft import theta_matrix, upper_lft
 
 np.set_printoptions(precision=4, suppress=True)
 print("repository:", ROOT)
@@ -120,12 +119,7 @@ if plant_path is not None and controller_path is not None:
     K = io.read_controller(controller_path)
     print(f"{K.kind} controller, blocks {K.block_sizes} on the box "
           f"{dict(zip(K.box.names, zip(K.box.lower, K.box.upper)))}")
-    for p in (K.box.centre, np.asarray(K.box.lower), np.asarray(K.box.upper)):
-        frozen_plant = upper_lft(P, theta_matrix(K.box.normalize(p), meta["block_sizes"]), meta["r"])
-        loop = closed_loop(frozen_plant, K.frozen(p), nmeas=meta["nmeas"], ncon=meta["ncon"])
-        abscissa = spectral_abscissa(loop.A)
-        norm = hinf_norm(loop)[0] if abscissa < 0 else float("inf")
-        print(f"  frozen at p = {p}: spectral abscissa {abscissa:.3g}, closed-loop norm {norm:.4g}")
+    frozen_lft_check(P, meta, K, (K.box.centre, np.asarray(K.box.lower), np.asarray(K.box.upper)))
 
 # %% [markdown]
 # The frozen closed loop at θ = 45° (Figure 6.10), and nonlinear simulations with the controller

@@ -25,12 +25,9 @@
 # %%
 import numpy as np
 
-from guide import CONFIG, ROOT, result, show_figures, show_remaining_figures, weights_table
+from guide import CONFIG, ROOT, frozen_lft_check, result, show_figures, show_remaining_figures, weights_table
 from lmicontrol import io
-from lmicontrol.analysis.norms import hinf_norm, spectral_abscissa
 from lmicontrol.cases import design_weights
-from lmicontrol.interconnect import closed_loop
-from lmicontrol.lft import theta_matrix, upper_lft
 
 np.set_printoptions(precision=4, suppress=True)
 print("repository:", ROOT)
@@ -68,12 +65,7 @@ if plant_path is not None and controller_path is not None:
     K = io.read_controller(controller_path)
     print(f"{K.kind} controller, blocks {K.block_sizes}")
     corners = K.box.denormalize(K.box.normalized_corners())
-    for p in (K.box.centre, *corners):
-        frozen_plant = upper_lft(P, theta_matrix(K.box.normalize(p), meta["block_sizes"]), meta["r"])
-        loop = closed_loop(frozen_plant, K.frozen(p), nmeas=meta["nmeas"], ncon=meta["ncon"])
-        abscissa = spectral_abscissa(loop.A)
-        norm = hinf_norm(loop)[0] if abscissa < 0 else float("inf")
-        print(f"  frozen at (Z_alpha, M_alpha) = {p}: spectral abscissa {abscissa:.3g}, norm {norm:.4f}")
+    frozen_lft_check(P, meta, K, (K.box.centre, *corners), label="(Z_alpha, M_alpha)")
 
 # %% [markdown]
 # ## 7.3.2 Assessment along parameter trajectories

@@ -119,3 +119,17 @@ def weights_table(weights: dict) -> None:
     rows = ["| weight | W(s) (the weight itself; the thesis prints most as W⁻¹) |", "| --- | --- |"]
     rows += [f"| {name} | ({polynomial(w.num)}) / ({polynomial(w.den)}) |" for name, w in weights.items()]
     _display(Markdown("\n".join(rows)))
+
+
+def frozen_lft_check(P, meta: dict, K, points, label: str = "p") -> None:
+    """Recheck a cached LFT-scheduled controller at frozen parameter values, independently of the pipeline:
+    print the spectral abscissa and H-infinity norm of ``F_l(F_U(P, Theta(p)), K(p))`` at each point."""
+    from lmicontrol.analysis.norms import hinf_norm, spectral_abscissa
+    from lmicontrol.interconnect import closed_loop
+    from lmicontrol.lft import theta_matrix, upper_lft
+    for p in points:
+        frozen_plant = upper_lft(P, theta_matrix(K.box.normalize(p), meta["block_sizes"]), meta["r"])
+        loop = closed_loop(frozen_plant, K.frozen(p), nmeas=meta["nmeas"], ncon=meta["ncon"])
+        abscissa = spectral_abscissa(loop.A)
+        norm = hinf_norm(loop)[0] if abscissa < 0 else float("inf")
+        print(f"  frozen at {label} = {p}: spectral abscissa {abscissa:.3g}, closed-loop norm {norm:.4g}")

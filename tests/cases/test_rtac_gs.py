@@ -28,7 +28,6 @@ from lmicontrol.cases import rtac as rtac_case
 from lmicontrol.models.rtac import RTACParameters
 from lmicontrol.synthesis import lft_gain_scheduling as gs
 from lmicontrol.synthesis.lft_gain_scheduling import LFTSynthesisOptions, lft_gain_scheduled_hinf
-from lmicontrol.synthesis.lft_gain_scheduling import LFTSynthesisOptions
 
 
 def lft_options(n_random=200, seed=0, **fields):

@@ -11,11 +11,12 @@ import json
 import re
 import shutil
 import subprocess
-from html.parser import HTMLParser
 from pathlib import Path
 
 import pytest
 import yaml
+
+from html_tables import TableRows
 
 from lmicontrol.report import BEYOND_THE_THESIS, FIGURE_SPACE, comparison_rows, figure_chapter, rebuild_command
 from snakemake_workspace import REPO, run_snakemake
@@ -38,37 +39,6 @@ def decoded(data_uri: str) -> bytes:
     header, _, payload = data_uri.partition(",")
     assert header.endswith(";base64"), header
     return base64.b64decode(payload)
-
-
-class TableRows(HTMLParser):
-    """The cell texts of the rows of the table with ``id=table_id``."""
-
-    def __init__(self, table_id):
-        super().__init__()
-        self.table_id, self.rows, self._inside, self._body, self._cell = table_id, [], False, False, None
-
-    def handle_starttag(self, tag, attrs):
-        if tag == "table" and dict(attrs).get("id") == self.table_id:
-            self._inside = True
-        elif self._inside and tag == "tbody":
-            self._body = True
-        elif self._body and tag == "tr":
-            self.rows.append([])
-        elif self._body and tag == "td":
-            self._cell = ""
-
-    def handle_endtag(self, tag):
-        if tag == "td" and self._cell is not None:
-            self.rows[-1].append(self._cell)
-            self._cell = None
-        elif tag == "tbody":
-            self._body = False
-        elif tag == "table":
-            self._inside = False
-
-    def handle_data(self, data):
-        if self._cell is not None:
-            self._cell += data
 
 
 @pytest.fixture(scope="module")

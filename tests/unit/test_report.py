@@ -1,10 +1,10 @@
 """The reproduction report (lmicontrol.report): comparisons, bounds, missing designs, bad entries,
 the report categories and labels of the figures, and the registry's captions."""
 import re
-from html.parser import HTMLParser
 
 import pytest
 
+from html_tables import TableRows
 from lmicontrol.config import load_yaml
 from lmicontrol.errors import ConfigError
 from lmicontrol.pipeline import load_figure_registry
@@ -56,36 +56,9 @@ def test_report_lists_numbers_and_figures():
     assert "| 5.2 | C | diagram | not built yet | — |" in text
 
 
-class _Table(HTMLParser):
-    """The cells of the rows of an HTML table's body."""
-
-    def __init__(self):
-        super().__init__()
-        self.rows, self._in_body, self._cell = [], False, None
-
-    def handle_starttag(self, tag, attrs):
-        if tag == "tbody":
-            self._in_body = True
-        elif tag == "tr" and self._in_body:
-            self.rows.append([])
-        elif tag == "td" and self._in_body:
-            self._cell = ""
-
-    def handle_endtag(self, tag):
-        if tag == "td" and self._cell is not None:
-            self.rows[-1].append(self._cell)
-            self._cell = None
-        elif tag == "tbody":
-            self._in_body = False
-
-    def handle_data(self, data):
-        if self._cell is not None:
-            self._cell += data
-
-
 def test_html_table_has_a_row_per_thesis_value():
     page = reproduction_table_html(SUMMARY, THESIS, FIGURES)
-    parser = _Table()
+    parser = TableRows("reproduction-table")
     parser.feed(page)
     assert len(parser.rows) == 3 and all(len(row) == 8 for row in parser.rows)
     assert parser.rows[0][:6] == ["γ", "2", "2.2", "+10.00 %", "differs", "item 7"]

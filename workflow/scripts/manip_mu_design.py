@@ -9,8 +9,6 @@ the metrics.  The true repeated structure is analysed by its own job
 """
 import logging
 
-import numpy as np
-
 from lmicontrol.cases.manipulator_mu import manip_mu_design
 from lmicontrol.controllers import LTI
 from lmicontrol.files import write_json, write_npz

@@ -7,7 +7,6 @@ over ||Delta||_inf <= 1 (upper bound; and the mu of [Delta, performance]).
 """
 import numpy as np
 
-from lmicontrol.analysis.mu import BlockStructure, worst_case_gain
 from lmicontrol.cases.manipulator_mu import manip_mu_fixed_q2_analysis, manip_mu_omega, manip_mu_problem
 from lmicontrol.files import write_json
 from lmicontrol.interconnect import closed_loop

@@ -90,7 +90,7 @@ import cvxpy as cp
 
 from ..errors import ConfigError, SolverError, VerificationError
 from ..lmi import SolverPolicy, solve_sdp
-from .mu import (BlockStructure, check_system, frequency_response_matrices, hermitian_basis, mu_lower_bound,
+from .mu import (BlockStructure, check_frequency_grid, check_system, frequency_response_matrices, hermitian_basis, mu_lower_bound,
                  mu_upper_bound, realify, robust_stability_channels)
 
 __all__ = [
@@ -1249,10 +1249,7 @@ def mixed_mu_frequency_response(sys, omega, blocks: BlockStructure, *, options: 
     """
     bs = _check_structure(blocks)
     sys = check_system(sys, bs)
-    omega = np.atleast_1d(np.asarray(omega, float))
-    if omega.size == 0 or np.any(omega < 0) or not np.all(np.isfinite(omega)):
-        raise ConfigError("mixed_mu_frequency_response: omega must be a non-empty array of finite "
-                          "frequencies >= 0")
+    omega = check_frequency_grid(omega, "mixed_mu_frequency_response")
     Ms = frequency_response_matrices(sys, omega)
     res, prev = [], None
     for M in Ms:

@@ -85,7 +85,7 @@ import scipy.optimize as sopt
 import control
 import cvxpy as cp
 
-from ..errors import ConfigError, SolverError
+from ..errors import ConfigError
 from ..lmi import SolverPolicy, solve_sdp
 
 __all__ = [
@@ -93,7 +93,7 @@ __all__ = [
     "MuFrequencyResponse", "mu_frequency_response", "robust_stability_performance",
     "frequency_response_matrices", "scaled_matrix", "upper_lft_frequency", "upper_lft_system",
     "WorstCaseGain", "worst_case_gain", "destabilizing_perturbation", "rational_perturbation",
-    "hermitian_basis", "realify", "check_system", "robust_stability_channels",
+    "hermitian_basis", "realify", "check_system", "check_frequency_grid", "robust_stability_channels",
 ]
 
 
@@ -912,6 +912,14 @@ class MuFrequencyResponse:
         return out
 
 
+def check_frequency_grid(omega, who: str) -> np.ndarray:
+    """``omega`` as a 1-D float array; ConfigError unless non-empty, finite and ``>= 0``."""
+    omega = np.atleast_1d(np.asarray(omega, float))
+    if omega.size == 0 or np.any(omega < 0) or not np.all(np.isfinite(omega)):
+        raise ConfigError(f"{who}: omega must be a non-empty array of finite frequencies >= 0")
+    return omega
+
+
 def check_system(sys, blocks, what="N"):
     """``control.ss(sys)`` after checking that its size fits ``blocks`` (ConfigError otherwise)."""
     if not isinstance(sys, (control.StateSpace, control.TransferFunction)):
@@ -957,10 +965,7 @@ def mu_frequency_response(sys, omega, blocks: BlockStructure, *, warm_start: boo
     MuFrequencyResponse
     """
     sys = check_system(sys, blocks)
-    omega = np.atleast_1d(np.asarray(omega, float))
-    if omega.size == 0 or np.any(omega < 0) or not np.all(np.isfinite(omega)):
-        raise ConfigError("mu_frequency_response: omega must be a non-empty array of finite "
-                          "frequencies >= 0")
+    omega = check_frequency_grid(omega, "mu_frequency_response")
     Ms = frequency_response_matrices(sys, omega)
     up, lo, dsl, pert = [], [], [], []
     logd = None

@@ -74,7 +74,7 @@ import cvxpy as cp
 from ..errors import ConfigError, InfeasibleError, NotStabilizableError, SolverError, VerificationError
 from ..lmi import SolverPolicy, sym
 from ..options import options_from_mapping
-from ..analysis.verify import VerifyOptions, closed_loop, partition_plant, verify_controller
+from ..analysis.verify import VerifyOptions, partition_plant, verify_controller
 from ..lft import AffineParameterDependentSystem, ParameterBox
 from .hinf_lmi import HinfLmiOptions
 from .rs_lmis import (RSLmis, ScaledPlant, VertexData, check_stabilizable_detectable, initial_state_scaling,
