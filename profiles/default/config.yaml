@@ -11,5 +11,10 @@ cores: 2
 rerun-incomplete: true
 # A failing job prints its log (every rule logs to logs/...), not just its name.
 show-failed-logs: true
+# Greedy job selection instead of the default ILP scheduler.  With more ready jobs than cores
+# Snakemake solves an integer program (PuLP/CBC) at every selection; on this pipeline (135 jobs,
+# mostly one-core jobs of equal priority) that cost ~160 s of CPU on the two cores of the reference
+# machine and made the cold run 406 s instead of 322 s (benchmarks/README.md, "Pipeline").
+scheduler: greedy
 # Stop at the first failure rather than building what else can be built.
 keep-going: false
