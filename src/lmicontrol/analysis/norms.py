@@ -85,8 +85,14 @@ def hinf_norm_hamiltonian(sys, rtol: float = 1e-6, omega_grid: np.ndarray | None
         hi = max(max(poles, default=1.0) * 100, 1.0)
         omega_grid = np.concatenate([[0.0], np.logspace(np.log10(lo), np.log10(hi), 400)])
     eye_n = np.eye(n)
-    sweep = [np.linalg.norm(D + C @ np.linalg.solve(1j * w * eye_n - A, B), 2) for w in omega_grid]
-    lower = max(max(sweep), float(np.linalg.norm(D, 2)))
+    # stacked solves and SVDs over the grid (at most 2^22 matrix entries, 64 MB, per stack): the same LAPACK
+    # calls per frequency as a loop over the grid (bit-identical values), without the Python overhead per point
+    omega_grid = np.asarray(omega_grid, float).ravel()
+    per_stack = max(1, 2 ** 22 // (n * n))
+    sweep = np.concatenate([
+        np.linalg.norm(D + C @ np.linalg.solve(1j * w[:, None, None] * eye_n - A, B), 2, axis=(1, 2))
+        for w in np.array_split(omega_grid, -(-omega_grid.size // per_stack))])
+    lower = max(float(sweep.max()), float(np.linalg.norm(D, 2)))
     upper = max(2.0 * lower, 1e-12)
 
     def has_imaginary_eig(gamma):
