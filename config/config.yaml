@@ -111,7 +111,7 @@ designs:
       step_amplitude: [0.01, 0.01]   # rad, Figure 5.16 (as Figure 5.7; not stated for 5.16)
       step_horizon: 25.0             # s
       step_points: 2501
-      q2_sweep: {start: 0.0, stop: 345.0, step: 15.0, points_per_job: 6}   # deg, Figures 5.17-5.18 (thesis grid not stated)
+      q2_sweep: {start: 0.0, stop: 345.0, step: 15.0, points_per_job: 12}   # deg, Figures 5.17-5.18 (thesis grid not stated)
       q2_stability_step: 1.0         # deg: nominal stability checked for q2 = 0, 1, ..., 359
       q2_deg: [0.0, 30.0, 90.0, 180.0, 210.0]   # Figure 5.19 (not stated in the thesis; 30 and 210 are the extremes of det H)
       omega_range: [1.0e-4, 1.0e+5]  # rad/s, Figure 5.19
@@ -235,8 +235,8 @@ designs:
       theta_min_deg: -84.0
       theta_max_deg: 84.0
       points: 43
-      points_per_job: 6                         # scatter-gather chunks: a job's start-up (~2 s) costs more than
-                                                # one synthesis (~0.5 s); 8 jobs instead of 43
+      points_per_job: 11                        # scatter-gather chunks: a job's start-up (~2 s) costs more than
+                                                # one synthesis (~0.5 s); 4 jobs instead of 43
   rtac_gs:                 # section 6.4
     method: lft                # LFT gain scheduling (4.3)
     weights:
