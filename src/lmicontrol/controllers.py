@@ -21,6 +21,7 @@ have ``box`` and ``matrices(p) -> (A, B, C, D)``, what
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -28,7 +29,7 @@ import control
 from scipy.interpolate import NdBSpline, make_interp_spline
 
 from .errors import ConfigError
-from .lft import ParameterBox, lower_lft, scheduled_controller_matrices, theta_matrix
+from .lft import ParameterBox, lower_lft, scheduled_controller_partition, theta_matrix
 
 __all__ = ["Controller", "LTI", "LFTScheduled", "Polytopic", "Gridded", "box_metadata", "box_from_metadata"]
 
@@ -113,6 +114,10 @@ class LFTScheduled(Controller):
     kind = "lft"
     MAT_KEYS = ("gamma", "block_sizes", "r", "feedback", "parameter_lower", "parameter_upper")
 
+    def __post_init__(self):
+        # K partitioned once for the per-step update rule (matrices); treat system as immutable
+        self._partition = scheduled_controller_partition(self.system, self.r)
+
     @property
     def r(self) -> int:
         return int(sum(self.block_sizes))
@@ -122,8 +127,12 @@ class LFTScheduled(Controller):
         return theta_matrix(self.box.normalize(p), self.block_sizes)
 
     def matrices(self, p):
-        """``(A, B, C, D)`` of ``F_l(K, Theta(p))``: the update rule of the simulator."""
-        return scheduled_controller_matrices(self.system, self.theta(p), self.r)
+        """``(A, B, C, D)`` of ``F_l(K, Theta(p))``: the update rule of the simulator.
+
+        Equal, bit for bit, to :func:`lmicontrol.lft.scheduled_controller_matrices`
+        ``(system, theta(p), r)``; ``K`` is partitioned once, when the controller is built.
+        """
+        return self._partition.close(self.theta(p))
 
     def frozen(self, p) -> control.StateSpace:
         """``F_l(K, Theta(p))``, the LTI controller frozen at the physical parameters ``p``."""
@@ -164,6 +173,8 @@ class Polytopic(Controller):
             raise ConfigError(f"polytopic controller: need 2^{self.box.n_parameters} vertex realizations, got "
                               f"{self.A.shape[0]}, {self.B.shape[0]}, {self.C.shape[0]}, {self.D.shape[0]}")
         self._lower, self._upper = np.asarray(self.box.lower, float), np.asarray(self.box.upper, float)
+        # the vertex stacks as (vertices, rows * cols) matrices, for matrices(p)
+        self._flat = [(M.reshape(n_vertices, math.prod(M.shape[1:])), M.shape[1:]) for M in (self.A, self.B, self.C, self.D)]
 
     @property
     def corners(self) -> np.ndarray:
@@ -176,9 +187,15 @@ class Polytopic(Controller):
         return [control.ss(*(M[i] for M in (self.A, self.B, self.C, self.D))) for i in range(self.A.shape[0])]
 
     def matrices(self, p):
-        """``(A_K, B_K, C_K, D_K)`` of ``K(p)``, ``p`` projected onto the box."""
+        """``(A_K, B_K, C_K, D_K)`` of ``K(p)``, ``p`` projected onto the box.
+
+        ``K(p) = sum_i alpha_i(p) K_i`` as one product of the weights with the
+        flattened vertex stack per matrix (what ``np.tensordot(alpha, M, axes=1)``
+        computes, without its per-call set-up).
+        """
         alpha = self.box.multilinear_weights(np.clip(np.asarray(p, float), self._lower, self._upper))
-        return tuple(np.tensordot(alpha, M, axes=1) for M in (self.A, self.B, self.C, self.D))
+        alpha = alpha.reshape(1, -1)
+        return tuple(np.dot(alpha, flat).reshape(shape) for flat, shape in self._flat)
 
     def frozen(self, p) -> control.StateSpace:
         """``K(p)`` as an LTI controller."""

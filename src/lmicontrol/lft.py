@@ -32,7 +32,8 @@ from .errors import ConfigError
 __all__ = [
     "ParameterBox", "AffineParameterDependentSystem", "LFTPlant",
     "affine_to_lft", "theta_matrix", "upper_lft", "lower_lft",
-    "scheduled_controller_matrices", "close_constant_feedback",
+    "scheduled_controller_matrices", "scheduled_controller_partition", "close_constant_feedback",
+    "ConstantFeedbackPartition",
 ]
 
 
@@ -64,6 +65,11 @@ class ParameterBox:
         object.__setattr__(self, "names", names)
         object.__setattr__(self, "lower", lower)
         object.__setattr__(self, "upper", upper)
+        # computed once for the per-step evaluations (normalize, multilinear_weights) of a simulation
+        lo, hi = np.asarray(lower), np.asarray(upper)
+        object.__setattr__(self, "_centre", 0.5 * (lo + hi))
+        object.__setattr__(self, "_half_width", 0.5 * (hi - lo))
+        object.__setattr__(self, "_corners", self._corner_grid(len(names)))
 
     @property
     def n_parameters(self) -> int:
@@ -71,15 +77,15 @@ class ParameterBox:
 
     @property
     def centre(self) -> np.ndarray:
-        return 0.5 * (np.asarray(self.lower) + np.asarray(self.upper))
+        return self._centre.copy()
 
     @property
     def half_width(self) -> np.ndarray:
-        return 0.5 * (np.asarray(self.upper) - np.asarray(self.lower))
+        return self._half_width.copy()
 
     def normalize(self, p) -> np.ndarray:
         """Physical parameters -> normalized ``theta`` (``[-1, 1]`` inside the box)."""
-        return (np.asarray(p, float) - self.centre) / self.half_width
+        return (np.asarray(p, float) - self._centre) / self._half_width
 
     def denormalize(self, theta) -> np.ndarray:
         """Normalized ``theta`` -> physical parameters."""
@@ -89,11 +95,15 @@ class ParameterBox:
         theta = self.normalize(p)
         return bool(np.all(np.abs(theta) <= 1 + tol))
 
-    def normalized_corners(self) -> np.ndarray:
-        """The ``2^K`` vertices of ``[-1, 1]^K`` (rows)."""
-        K = self.n_parameters
+    @staticmethod
+    def _corner_grid(K: int) -> np.ndarray:
+        """The ``2^K`` vertices of ``[-1, 1]^K`` (rows, first coordinate slowest)."""
         grids = np.meshgrid(*([[-1.0, 1.0]] * K), indexing="ij")
         return np.stack([g.ravel() for g in grids], axis=1) if K else np.zeros((1, 0))
+
+    def normalized_corners(self) -> np.ndarray:
+        """The ``2^K`` vertices of ``[-1, 1]^K`` (rows)."""
+        return self._corners.copy()
 
     def multilinear_weights(self, p) -> np.ndarray:
         """Convex weights ``alpha`` of ``p`` over :meth:`normalized_corners` (multilinear interpolation).
@@ -105,7 +115,7 @@ class ParameterBox:
         A point outside the box gets the weights of its projection onto the box.
         """
         theta = np.clip(self.normalize(np.atleast_1d(np.asarray(p, float)).ravel()), -1.0, 1.0)
-        return np.prod(0.5 * (1.0 + self.normalized_corners() * theta[None, :]), axis=1)
+        return np.prod(0.5 * (1.0 + self._corners * theta[None, :]), axis=1)
 
     def sample_normalized(self, n: int, rng: np.random.Generator) -> np.ndarray:
         """``n`` points drawn uniformly in ``[-1, 1]^K`` (rows)."""
@@ -335,31 +345,107 @@ def affine_to_lft(system: AffineParameterDependentSystem, rank_tol: float = 1e-1
 # --------------------------------------------------------------------------------------
 # Frozen (constant Theta) evaluation
 # --------------------------------------------------------------------------------------
+class ConstantFeedbackPartition:
+    """A state-space system partitioned once for closing ``u[in_idx] = gain @ y[out_idx]``.
+
+    The blocks of ``(A, B, C, D)`` that the closed loop needs are cut out (as
+    copies, by fancy indexing) when the partition is built; :meth:`close` then
+    only forms the closed loop for a given ``gain``.  This is the update rule of
+    a scheduled LFT controller (4.3.6), evaluated at every step of a simulation:
+    building the partition once removes the per-call indexing from the loop,
+    and :func:`close_constant_feedback` is this class used once, so both give the
+    same floating-point results.
+
+    Parameters
+    ----------
+    A, B, C, D : array_like
+        The open-loop realization.
+    in_idx, out_idx : sequence of int
+        The inputs closed by the feedback and the outputs it feeds back.
+    keep_in, keep_out : sequence of int
+        The inputs and outputs of the closed-loop map.
+    """
+
+    #: ``||gain @ D_loop||_F <= CONTRACTION_BOUND`` proves ``cond(I - gain D_loop) <= 3``
+    #: (well-posed); only loops above it get the singular-value check.
+    CONTRACTION_BOUND = 0.5
+    #: Condition number of ``I - gain D_loop`` above which the loop counts as ill-posed.
+    ILL_POSED_CONDITION = 1e12
+
+    def __init__(self, A, B, C, D, in_idx, out_idx, keep_in, keep_out):
+        A, B, C, D = (np.asarray(M) for M in (A, B, C, D))
+        in_idx, out_idx, keep_in, keep_out = (list(idx) for idx in (in_idx, out_idx, keep_in, keep_out))
+        self.n_loop = len(in_idx)
+        self._A = A
+        self._D_loop = D[np.ix_(out_idx, in_idx)]
+        self._eye = np.eye(self.n_loop)
+        self._B_w = B[:, in_idx]
+        self._D_yw = D[np.ix_(keep_out, in_idx)]
+        self._C_z = C[out_idx]
+        self._D_zv = D[np.ix_(out_idx, keep_in)]
+        self._B_v = B[:, keep_in]
+        self._C_y = C[keep_out]
+        self._D_yv = D[np.ix_(keep_out, keep_in)]
+
+    def _check_well_posed(self, loop_gain, F):
+        """Raise ``ValueError`` if ``cond(F) > ILL_POSED_CONDITION``, ``F = I - loop_gain``.
+
+        ``||loop_gain||_2 <= ||loop_gain||_F = q < 1`` bounds the singular values
+        of ``F`` to ``[1 - q, 1 + q]``; with ``q <= CONTRACTION_BOUND`` the
+        condition number is at most 3 and the (costlier) SVD is skipped -- the
+        verdict is the one ``np.linalg.cond`` would give.  A NaN or larger ``q``
+        goes to ``np.linalg.cond``.
+        """
+        flat = loop_gain.ravel()
+        if np.sqrt(flat @ flat) <= self.CONTRACTION_BOUND:
+            return
+        if np.linalg.cond(F) > self.ILL_POSED_CONDITION:
+            raise ValueError("close_constant_feedback: LFT is ill-posed (I - Theta D_theta_theta singular)")
+
+    def close(self, gain):
+        """``(A, B, C, D)`` of the closed loop from ``u[keep_in]`` to ``y[keep_out]`` with ``u[in_idx] = gain y[out_idx]``.
+
+        With ``w = u[in_idx]``, ``z = y[out_idx]`` and ``v = u[keep_in]``:
+        ``w = Phi (C_z x + D_zv v)``, ``Phi = (I - gain D_zw)^-1 gain``, so
+        ``A_c = A + B_w Phi C_z``, ``B_c = B_v + B_w Phi D_zv``,
+        ``C_c = C_y + D_yw Phi C_z``, ``D_c = D_yv + D_yw Phi D_zv``
+        (the lower LFT (4.3.6) for the controller, the upper LFT (4.3.1) for a plant).
+
+        Raises
+        ------
+        ValueError
+            If the loop is ill-posed (``I - gain D[out_idx, in_idx]`` singular).
+        """
+        gain = np.atleast_2d(gain)
+        if self.n_loop:
+            loop_gain = gain @ self._D_loop
+            F = self._eye - loop_gain
+            self._check_well_posed(loop_gain, F)
+            Phi = np.linalg.solve(F, gain)          # w = Phi (C_z x + D_zv v)
+        else:
+            Phi = np.zeros((0, 0))
+        B_w_Phi = self._B_w @ Phi
+        D_yw_Phi = self._D_yw @ Phi
+        A_c = self._A + B_w_Phi @ self._C_z
+        B_c = self._B_v + B_w_Phi @ self._D_zv
+        C_c = self._C_y + D_yw_Phi @ self._C_z
+        D_c = self._D_yv + D_yw_Phi @ self._D_zv
+        return A_c, B_c, C_c, D_c
+
+
 def close_constant_feedback(A, B, C, D, in_idx, out_idx, gain, keep_in, keep_out):
     """Close ``u[in_idx] = gain @ y[out_idx]`` on a state-space system (matrix level).
 
-    Returns ``(A, B, C, D)`` of the map from ``u[keep_in]`` to ``y[keep_out]``.
+    Returns ``(A, B, C, D)`` of the map from ``u[keep_in]`` to ``y[keep_out]``
+    (:meth:`ConstantFeedbackPartition.close`; build the partition once when the
+    same system is closed with many gains).
 
     Raises
     ------
     ValueError
         If the loop is ill-posed (``I - gain D[out_idx, in_idx]`` singular).
     """
-    gain = np.atleast_2d(gain)
-    D_loop = D[np.ix_(out_idx, in_idx)]
-    F = np.eye(len(in_idx)) - gain @ D_loop
-    if len(in_idx) and np.linalg.cond(F) > 1e12:
-        raise ValueError("close_constant_feedback: LFT is ill-posed (I - Theta D_theta_theta singular)")
-    Phi = np.linalg.solve(F, gain) if len(in_idx) else np.zeros((0, 0))  # w = Phi (C_z x + D_z* v)
-    B_w = B[:, in_idx]
-    D_yw = D[np.ix_(keep_out, in_idx)]
-    C_z = C[out_idx]
-    D_zv = D[np.ix_(out_idx, keep_in)]
-    A_c = A + B_w @ Phi @ C_z
-    B_c = B[:, keep_in] + B_w @ Phi @ D_zv
-    C_c = C[keep_out] + D_yw @ Phi @ C_z
-    D_c = D[np.ix_(keep_out, keep_in)] + D_yw @ Phi @ D_zv
-    return A_c, B_c, C_c, D_c
+    return ConstantFeedbackPartition(A, B, C, D, in_idx, out_idx, keep_in, keep_out).close(gain)
 
 
 def upper_lft(P, Theta, r: int) -> control.StateSpace:
@@ -376,18 +462,27 @@ def upper_lft(P, Theta, r: int) -> control.StateSpace:
     return control.ss(Ac, Bc, Cc, Dc)
 
 
+def scheduled_controller_partition(K, r: int) -> ConstantFeedbackPartition:
+    """``K`` partitioned for ``F_l(K, Theta)`` (4.3.6): the *last* ``r`` inputs/outputs are closed.
+
+    ``K`` has inputs ``[y, theta-channel]`` and outputs ``[u, theta-channel]``
+    (4.3.13); ``partition.close(Theta)`` equals
+    :func:`scheduled_controller_matrices` ``(K, Theta, r)``.
+    """
+    A, B, C, D = control.ssdata(K)
+    m, p = B.shape[1], C.shape[0]
+    return ConstantFeedbackPartition(A, B, C, D, range(m - r, m), range(p - r, p), range(m - r), range(p - r))
+
+
 def scheduled_controller_matrices(K, Theta, r: int):
     """``(A, B, C, D)`` of ``F_l(K, Theta)`` (4.3.6): the *last* ``r`` inputs/outputs are closed.
 
     ``K`` has inputs ``[y, theta-channel]`` and outputs ``[u, theta-channel]``
     (4.3.13); this is the rule the simulator uses to update the controller
-    matrices from the measured parameters.
+    matrices from the measured parameters (for many ``Theta``, build
+    :func:`scheduled_controller_partition` once).
     """
-    A, B, C, D = control.ssdata(K)
-    m, p = B.shape[1], C.shape[0]
-    Theta = np.asarray(Theta, float).reshape(r, r)
-    return close_constant_feedback(A, B, C, D, list(range(m - r, m)), list(range(p - r, p)), Theta,
-                                   list(range(m - r)), list(range(p - r)))
+    return scheduled_controller_partition(K, r).close(np.asarray(Theta, float).reshape(r, r))
 
 
 def lower_lft(K, Theta, r: int) -> control.StateSpace:

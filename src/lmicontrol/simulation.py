@@ -49,7 +49,7 @@ Arrays in :class:`SimulationResult` follow the python-control convention of
 Public API::
 
     LTIController(sys)
-    ScheduledController(matrices, scheduling, name=None)
+    ScheduledController(matrices, scheduling, name=None, cache=True)
     tracking_error(reference) -> g(t, y)
     simulate_closed_loop(plant, controller, x0, t_final, *, output=None,
                          controller_input=None, plant_input=None, xk0=None,
@@ -166,6 +166,14 @@ class ScheduledController:
         exogenously scheduled one.
     name : str, optional
         Used in error messages.
+    cache : bool
+        Keep the matrices of the last scheduling value and return them again
+        while ``rho`` stays the same, bit for bit (default).  The integrator
+        evaluates the loop several times at one ``t_{k+1}`` (the iterations of
+        (2.5.3), the finite-difference Jacobian), and a ``rho`` that depends on
+        ``t`` only, or on plant states that did not move, repeats.  Requires
+        ``matrices`` to be a pure function of ``rho`` and the caller not to
+        modify the returned arrays; ``False`` evaluates ``matrices`` at every call.
 
     Notes
     -----
@@ -176,18 +184,35 @@ class ScheduledController:
 
     is_constant = False
 
-    def __init__(self, matrices: Callable, scheduling: Callable, name: Optional[str] = None):
+    def __init__(self, matrices: Callable, scheduling: Callable, name: Optional[str] = None,
+                 cache: bool = True):
         if not callable(matrices) or not callable(scheduling):
             raise ConfigError("ScheduledController needs callables matrices(rho) and "
                               "scheduling(t, x, y)")
         self._matrices_of = matrices
         self.scheduling = scheduling
         self.name = name or "ScheduledController"
+        self.cache = bool(cache)
         self.nstates = self.ninputs = self.noutputs = None
+        self._last_key = None          # bytes of the last rho (float64) and its matrices
+        self._last_matrices = None
 
     def matrices(self, t, x, y):
-        """Return ``(A_k, B_k, C_k, D_k)`` at ``rho = scheduling(t, x, y)``."""
-        return self._matrices_of(self.scheduling(t, x, y))
+        """Return ``(A_k, B_k, C_k, D_k)`` at ``rho = scheduling(t, x, y)``.
+
+        With ``cache``, a ``rho`` whose float64 representation equals the last
+        one byte for byte (so ``-0.0`` and ``0.0`` differ, as they may for
+        ``matrices``) returns the last matrices without calling ``matrices``.
+        """
+        rho = self.scheduling(t, x, y)
+        if not self.cache:
+            return self._matrices_of(rho)
+        key = np.asarray(rho, dtype=float)
+        key = (key.shape, key.tobytes())
+        if key != self._last_key:
+            self._last_matrices = self._matrices_of(rho)
+            self._last_key = key
+        return self._last_matrices
 
     def _establish_sizes(self, t, x, y):
         A, B, C, D = _as_matrices(*self.matrices(t, x, y), where=self.name)
