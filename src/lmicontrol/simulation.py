@@ -73,6 +73,7 @@ import scipy.interpolate
 import scipy.linalg
 
 from .errors import ConfigError, SimulationError
+from .trajectories import repeat_last
 
 __all__ = [
     "LTIController",
@@ -189,30 +190,21 @@ class ScheduledController:
         if not callable(matrices) or not callable(scheduling):
             raise ConfigError("ScheduledController needs callables matrices(rho) and "
                               "scheduling(t, x, y)")
-        self._matrices_of = matrices
         self.scheduling = scheduling
         self.name = name or "ScheduledController"
         self.cache = bool(cache)
         self.nstates = self.ninputs = self.noutputs = None
-        self._last_key = None          # bytes of the last rho (float64) and its matrices
-        self._last_matrices = None
+        self._evaluate = repeat_last(matrices) if self.cache else matrices
 
     def matrices(self, t, x, y):
         """Return ``(A_k, B_k, C_k, D_k)`` at ``rho = scheduling(t, x, y)``.
 
         With ``cache``, a ``rho`` whose float64 representation equals the last
         one byte for byte (so ``-0.0`` and ``0.0`` differ, as they may for
-        ``matrices``) returns the last matrices without calling ``matrices``.
+        ``matrices``) returns the last matrices without calling ``matrices``
+        (:func:`lmicontrol.trajectories.repeat_last`).
         """
-        rho = self.scheduling(t, x, y)
-        if not self.cache:
-            return self._matrices_of(rho)
-        key = np.asarray(rho, dtype=float)
-        key = (key.shape, key.tobytes())
-        if key != self._last_key:
-            self._last_matrices = self._matrices_of(rho)
-            self._last_key = key
-        return self._last_matrices
+        return self._evaluate(self.scheduling(t, x, y))
 
     def _establish_sizes(self, t, x, y):
         A, B, C, D = _as_matrices(*self.matrices(t, x, y), where=self.name)

@@ -2,8 +2,12 @@
 
 The trajectories of each case study are assembled from these in its module
 (:func:`lmicontrol.cases.manipulator.spiral`, :func:`lmicontrol.cases.missile.trajectories`).
+:func:`repeat_last` memoizes a trajectory (or any pure function of one array) on its
+last argument, for an integrator that evaluates it several times at one time.
 """
 from __future__ import annotations
+
+from typing import Callable
 
 import numpy as np
 
@@ -24,6 +28,42 @@ def piecewise_linear(t, times, values):
     times, values = np.asarray(times, float), np.asarray(values, float)
     if times.shape != values.shape or times.size < 2:
         raise ConfigError("piecewise-linear trajectory needs matching 'times' and values with >= 2 points")
-    if np.any(np.diff(times) <= 0):
+    if (times[..., 1:] - times[..., :-1] <= 0).any():
         raise ConfigError(f"piecewise-linear trajectory: times {times.tolist()} must be strictly increasing")
     return np.interp(np.asarray(t, float), times, values)
+
+
+def repeat_last(function: Callable) -> Callable:
+    """``function`` memoized on its last argument: called again only when the argument changes.
+
+    The argument is compared as a float64 array, shape and bytes (so ``-0.0``
+    and ``0.0`` count as different, ``NaN`` as equal to itself): the memoized
+    function returns exactly what ``function`` would.  An implicit integrator
+    evaluates an exogenous trajectory ``p(t)`` several times at one time (the
+    plant, the controller's scheduling and every iteration of a step); a
+    controller's ``matrices(rho)`` repeats while ``rho`` does.
+
+    Parameters
+    ----------
+    function : callable
+        A pure function of one argument convertible to a float array.
+
+    Returns
+    -------
+    callable
+        The memoized function.  It returns the stored object itself: do not
+        modify the value in place.
+    """
+    last_key, last_value = None, None
+
+    def memoized(arg):
+        nonlocal last_key, last_value
+        a = np.asarray(arg, dtype=float)
+        key = (a.shape, a.tobytes())
+        if key != last_key:
+            last_value = function(arg)
+            last_key = key
+        return last_value
+
+    memoized.__wrapped__ = function
+    return memoized

@@ -21,6 +21,7 @@ from lmicontrol.models.manipulator import TwoLinkManipulator
 from lmicontrol.pipeline import setup_script
 from lmicontrol.simulation import ScheduledController, simulate_closed_loop
 from lmicontrol.synthesis.polytopic import exact_descriptor_cover
+from lmicontrol.trajectories import repeat_last
 
 config = setup_script(snakemake)
 mode = snakemake.wildcards.run
@@ -47,8 +48,11 @@ def matrices(p):
 
 start = time.perf_counter()
 if mode == "lpv_step":
+    # p(t) on the spiral, read by the plant, the scheduling, record and admissible at the same t
+    spiral = repeat_last(lambda t: manipulator.spiral(t, lpv["spiral"]))
+
     def schedule(t, x):
-        return manipulator.spiral(t, lpv["spiral"])
+        return spiral(t)
 
     q0 = np.zeros(2)
     target = np.asarray(settings["step_amplitude"], float)

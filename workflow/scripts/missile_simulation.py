@@ -10,6 +10,7 @@ from lmicontrol.pipeline import setup_script
 from lmicontrol.cases import missile
 from lmicontrol.io import read_controller, write_npz, write_json
 from lmicontrol.simulation import ScheduledController, simulate_closed_loop
+from lmicontrol.trajectories import repeat_last
 from lmicontrol.analysis.responses import settling_time
 
 config = setup_script(snakemake)
@@ -22,6 +23,8 @@ step = settings["reference_step"]
 
 arrays, metrics = {}, {}
 for name, trajectory in missile.trajectories(design).items():
+    # p(t) is read by the plant, the scheduling, record and admissible, several times per step at one t
+    trajectory = repeat_last(trajectory)
     scheduled = ScheduledController(controller.matrices,
                                     scheduling=lambda t, x, y, trajectory=trajectory: np.array(trajectory(t), float))
     result = simulate_closed_loop(
