@@ -340,13 +340,25 @@ class SimulationResult:
 # ---------------------------------------------------------------------------
 # Closed-loop vector field
 # ---------------------------------------------------------------------------
+class _LastEvaluation:
+    """The combined state ``z`` of the latest closed-loop evaluation and the controller matrices used in it."""
+
+    __slots__ = ("z", "matrices")
+
+    def __init__(self):
+        self.z = self.matrices = None
+
+
 def _closed_loop_vector_field(plant, output, controller_input, plant_input, controller, n_x):
-    """Build ``F(t, z)`` for the combined state ``z = [x, xk]``.
+    """Build ``F(t, z)`` for the combined state ``z = [x, xk]``, and the record of its last evaluation.
 
     For an :class:`LTIController` the constant matrices are bound once so that
     the per-evaluation cost is a handful of small matrix-vector products.
+    Returns ``(F, last)``, ``last`` a :class:`_LastEvaluation` that ``F`` of a
+    scheduled controller overwrites at every call.
     """
     identity_input = plant_input is None
+    last = _LastEvaluation()
     if controller.is_constant:
         A, B, C, D = controller.matrices(0.0, None, None)
         n_u = D.shape[0]
@@ -370,11 +382,32 @@ def _closed_loop_vector_field(plant, output, controller_input, plant_input, cont
             xk = z[n_x:]
             y = output(t, x)
             e = controller_input(t, y)
-            A, B, C, D = controller.matrices(t, x, y)
+            A, B, C, D = last.matrices = controller.matrices(t, x, y)
+            last.z = z
             u = C @ xk + D @ e
             v = u if identity_input else plant_input(t, u)
             return np.concatenate((plant(t, x, v), A @ xk + B @ e))
-    return F
+    return F, last
+
+
+class _GridMatrices:
+    """The scheduled controller's matrices at the trapezoidal grid points, as the integrator evaluated them.
+
+    :meth:`store` is called with each accepted ``(t_k, z_k)``.  The trapezoidal
+    rule's last evaluation of a step is at the accepted state, so the matrices
+    are those of ``last``, and :func:`_assemble_result` need not evaluate the
+    controller again at the output times (a state that was not the last
+    evaluated one is evaluated once more).
+    """
+
+    def __init__(self, F, last, n_t):
+        self._F, self._last = F, last
+        self.matrices = [None] * n_t
+
+    def store(self, k, t, z):
+        if self._last.z is not z:
+            self._F(t, z)
+        self.matrices[k] = self._last.matrices
 
 
 def _finite_difference_jacobian(F, t, z, fz):
@@ -396,10 +429,12 @@ def _finite_difference_jacobian(F, t, z, fz):
 # ---------------------------------------------------------------------------
 # Trapezoidal rule of section 2.5 (hand-written)
 # ---------------------------------------------------------------------------
-def _trapezoidal(F, z0, t_grid, *, tol, max_iter, iteration, initial_guess, jacobian):
+def _trapezoidal(F, z0, t_grid, *, tol, max_iter, iteration, initial_guess, jacobian, observe=None):
     """Integrate ``z' = F(t, z)`` on ``t_grid`` with the trapezoidal rule (2.5.1).
 
     Returns the states and derivatives at every grid point and the statistics.
+    ``observe(k, t_k, z_k)``, if given, is called with every accepted state
+    right after the last evaluation of ``F`` at it.
     """
     n_steps = t_grid.size - 1
     T = float(t_grid[1] - t_grid[0])
@@ -413,6 +448,8 @@ def _trapezoidal(F, z0, t_grid, *, tol, max_iter, iteration, initial_guess, jaco
         raise SimulationError(f"closed-loop derivative has shape {f.shape}, expected {z.shape}: "
                               "check that plant(t, x, u) returns one derivative per plant state")
     Z[0], Z_dot[0] = z, f
+    if observe is not None:
+        observe(0, t_grid[0], z)
     n_fev, n_jev, n_lu = 1, 0, 0
     max_used, total_used = 0, 0
     use_euler = initial_guess == "euler"
@@ -501,6 +538,8 @@ def _trapezoidal(F, z0, t_grid, *, tol, max_iter, iteration, initial_guess, jaco
         total_used += i
         z, f = z_new, np.asarray(f_new, dtype=float)   # x_{k+1} is stored and becomes x_k
         Z[k + 1], Z_dot[k + 1] = z, f
+        if observe is not None:
+            observe(k + 1, t1, z)
 
     stats = dict(n_steps=n_steps, dt=T, n_fev=n_fev, n_jev=n_jev, n_lu=n_lu,
                  max_iterations=max_used, mean_iterations=total_used / max(n_steps, 1))
@@ -747,7 +786,7 @@ def simulate_closed_loop(plant: Callable, controller, x0, t_final: float, *,
         raise ConfigError(f"xk0 has {xk0.size} entries, the controller has {n_k} states")
     z0 = np.concatenate((x0, xk0))
 
-    F = _closed_loop_vector_field(plant, output_fn, g, plant_input, controller, n_x)
+    F, last = _closed_loop_vector_field(plant, output_fn, g, plant_input, controller, n_x)
 
     # -- time grid -----------------------------------------------------------
     n_steps = max(int(np.ceil(t_final / dt - 1e-9)), 1)
@@ -765,9 +804,13 @@ def simulate_closed_loop(plant: Callable, controller, x0, t_final: float, *,
 
     # -- integrate ----------------------------------------------------------
     start = _time.perf_counter()
+    grid_matrices = None
     if method == "trapezoidal":
+        if output_times is None and not controller.is_constant:
+            grid_matrices = _GridMatrices(F, last, t_grid.size)   # outputs on the grid: keep K(rho_k)
         Z, Z_dot, st = _trapezoidal(F, z0, t_grid, tol=tol, max_iter=max_iter, iteration=iteration,
-                                    initial_guess=initial_guess, jacobian=jacobian)
+                                    initial_guess=initial_guess, jacobian=jacobian,
+                                    observe=None if grid_matrices is None else grid_matrices.store)
         wall = _time.perf_counter() - start
         if output_times is None:
             Z_out = Z.T
@@ -795,12 +838,17 @@ def simulate_closed_loop(plant: Callable, controller, x0, t_final: float, *,
                                 n_lu=int(sol.nlu), wall_time=wall, message=str(sol.message))
 
     return _assemble_result(t_out, Z_out, n_x, controller, output_fn, g, plant_input,
-                            record, admissible, raise_on_violation, stats)
+                            record, admissible, raise_on_violation, stats, grid_matrices)
 
 
 def _assemble_result(t_out, Z_out, n_x, controller, output_fn, g, plant_input,
-                     record, admissible, raise_on_violation, stats) -> SimulationResult:
-    """Recompute ``y, e, u, v`` (and the optional signals) at the output times."""
+                     record, admissible, raise_on_violation, stats, grid_matrices=None) -> SimulationResult:
+    """Recompute ``y, e, u, v`` (and the optional signals) at the output times.
+
+    A scheduled controller's matrices come from ``grid_matrices`` (a
+    :class:`_GridMatrices` of the integration, output times = grid) when given,
+    else from ``controller.matrices`` at each output time.
+    """
     X = np.ascontiguousarray(Z_out[:n_x])
     XK = np.ascontiguousarray(Z_out[n_x:])
     n_t = t_out.size
@@ -815,7 +863,8 @@ def _assemble_result(t_out, Z_out, n_x, controller, output_fn, g, plant_input,
         U[:] = C @ XK + D @ E                               # vectorized over time
     else:
         for i in range(n_t):
-            _, _, C, D = controller.matrices(t_out[i], X[:, i], Y[:, i])
+            _, _, C, D = (grid_matrices.matrices[i] if grid_matrices is not None
+                          else controller.matrices(t_out[i], X[:, i], Y[:, i]))
             U[:, i] = C @ XK[:, i] + D @ E[:, i]
     if plant_input is None:
         V = U
