@@ -499,7 +499,9 @@ def _trapezoidal(F, z0, t_grid, *, tol, max_iter, iteration, initial_guess, jaco
                             f"trapezoidal rule: the Jacobian of the closed loop is not finite at "
                             f"t = {t_grid[k]:.6g} s (dt = {T:.3g} s, max |z| = "
                             f"{np.max(np.abs(z_new)):.3g}); the state is escaping to infinity")
-                    lu = scipy.linalg.lu_factor(eye - half_T * J, check_finite=False)
+                    lu, piv = scipy.linalg.lu_factor(eye - half_T * J, check_finite=False)
+                    # the LAPACK solve of scipy.linalg.lu_solve, without its per-call checks
+                    getrs, = scipy.linalg.get_lapack_funcs(("getrs",), (lu,))
                     n_lu += 1
                     fresh = True
                 else:
@@ -509,7 +511,10 @@ def _trapezoidal(F, z0, t_grid, *, tol, max_iter, iteration, initial_guess, jaco
                 # a stale Jacobian gets a few iterations before it is refreshed
                 for i in range(1, (max_iter if fresh else min(max_iter, 5)) + 1):
                     residual = z_try - base - half_T * f_try
-                    dz = scipy.linalg.lu_solve(lu, -residual, check_finite=False)
+                    dz, info = getrs(lu, piv, -residual)
+                    if info != 0:
+                        raise SimulationError(f"trapezoidal rule: LAPACK getrs failed (info = {info}) at "
+                                              f"t = {t_grid[k]:.6g} s")
                     z_try = z_try + dz
                     f_try = F(t1, z_try)
                     n_fev += 1
@@ -871,14 +876,17 @@ def _assemble_result(t_out, Z_out, n_x, controller, output_fn, g, plant_input,
     else:
         V = np.column_stack([np.asarray(plant_input(t_out[i], U[:, i]), dtype=float).ravel()
                              for i in range(n_t)])
-    recorded = None
-    if record is not None:
-        recorded = np.column_stack([np.atleast_1d(np.asarray(record(t_out[i], X[:, i], Y[:, i]),
-                                                             dtype=float)).ravel()
-                                    for i in range(n_t)])
+    # record and admissible in one pass over the output times: both often read the same p(t)
+    records, checks = [], []
+    for i in range(n_t if record is not None or admissible is not None else 0):
+        if record is not None:
+            records.append(np.atleast_1d(np.asarray(record(t_out[i], X[:, i], Y[:, i]), dtype=float)).ravel())
+        if admissible is not None:
+            checks.append(bool(admissible(t_out[i], X[:, i], Y[:, i])))
+    recorded = None if record is None else np.column_stack(records)
     ok = None
     if admissible is not None:
-        ok = np.array([bool(admissible(t_out[i], X[:, i], Y[:, i])) for i in range(n_t)])
+        ok = np.array(checks)
         if raise_on_violation and not ok.all():
             i = int(np.argmin(ok))
             raise SimulationError(
