@@ -49,19 +49,23 @@ class RTAC:
 
     def __init__(self, params: RTACParameters | None = None):
         self.params = params or RTACParameters()
+        # the parameter-independent entries of (6.2.3), filled once (vector_field runs at every step)
+        P = self.params
+        self._me = P.m * P.e
+        self._E0 = np.eye(4)
+        self._E0[2, 2], self._E0[3, 3] = P.I + P.m * P.e ** 2, P.M + P.m
+        self._A0 = np.zeros((4, 4))
+        self._A0[0, 2] = self._A0[1, 3] = 1.0
+        self._A0[3, 1] = -P.k
+        self._B = np.array([[0.0, 0.0], [0.0, 0.0], [0.0, 1.0], [1.0, 0.0]])
 
     def descriptor_matrices(self, p1: float, p2: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """``(E(p1), A(p2), B)`` of (6.2.3)."""
-        P = self.params
-        me = P.m * P.e
-        E = np.eye(4)
-        E[2:, 2:] = [[P.I + P.m * P.e ** 2, me * p1], [me * p1, P.M + P.m]]
-        A = np.zeros((4, 4))
-        A[0, 2] = A[1, 3] = 1.0
-        A[3, 1] = -P.k
-        A[3, 2] = me * p2
-        B = np.array([[0.0, 0.0], [0.0, 0.0], [0.0, 1.0], [1.0, 0.0]])
-        return E, A, B
+        """``(E(p1), A(p2), B)`` of (6.2.3) (new arrays at every call)."""
+        E = self._E0.copy()
+        E[2, 3] = E[3, 2] = self._me * p1
+        A = self._A0.copy()
+        A[3, 2] = self._me * p2
+        return E, A, self._B.copy()
 
     def scheduling_parameters(self, x) -> np.ndarray:
         """``p = [cos x1, x3 sin x1]`` (section 6.2)."""
