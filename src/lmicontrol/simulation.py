@@ -470,7 +470,7 @@ def _trapezoidal(F, z0, t_grid, *, tol, max_iter, iteration, initial_guess, jaco
             previous_delta, ratio = np.nan, np.nan
             for i in range(1, max_iter + 1):
                 z_next = base + half_T * f_new
-                delta = float(np.max(np.abs(z_next - z_new)))
+                delta = float(np.abs(z_next - z_new).max())
                 z_new = z_next
                 f_new = F(t1, z_new)
                 n_fev += 1
@@ -518,7 +518,7 @@ def _trapezoidal(F, z0, t_grid, *, tol, max_iter, iteration, initial_guess, jaco
                     z_try = z_try + dz
                     f_try = F(t1, z_try)
                     n_fev += 1
-                    delta = float(np.max(np.abs(dz)))
+                    delta = float(np.abs(dz).max())
                     if delta <= tol or not np.isfinite(delta):
                         break
                 if delta <= tol:
@@ -536,7 +536,7 @@ def _trapezoidal(F, z0, t_grid, *, tol, max_iter, iteration, initial_guess, jaco
                     f"correction {delta:.3g} > tol = {tol:.3g}.  The closed loop may have left its "
                     "domain of definition or escaped to infinity; try a smaller dt or check the "
                     "controller/plant.")
-        if not np.all(np.isfinite(z_new)):
+        if not np.isfinite(z_new).all():
             raise SimulationError(f"trapezoidal rule: state became non-finite at t = {t1:.6g} s "
                                   f"(dt = {T:.3g} s); the closed loop is unstable or dt too large")
         max_used = max(max_used, i)

@@ -23,18 +23,18 @@ step = settings["reference_step"]
 
 arrays, metrics = {}, {}
 for name, trajectory in missile.trajectories(design).items():
-    # p(t) is read by the plant, the scheduling, record and admissible, several times per step at one t
-    trajectory = repeat_last(trajectory)
-    scheduled = ScheduledController(controller.matrices,
-                                    scheduling=lambda t, x, y, trajectory=trajectory: np.array(trajectory(t), float))
+    # p(t) = (Z_alpha, M_alpha) is read by the plant, the scheduling, record and admissible, several
+    # times per step at one t: evaluated once per t (the same array is shared, never modified)
+    p = repeat_last(lambda t, trajectory=trajectory: np.array(trajectory(t), float))
     result = simulate_closed_loop(
-        lambda t, x, v, trajectory=trajectory: model.vector_field(x, v, trajectory(t)), scheduled,
+        lambda t, x, v, p=p: model.vector_field(x, v, p(t)),
+        ScheduledController(controller.matrices, scheduling=lambda t, x, y, p=p: p(t)),
         x0=np.zeros(2), t_final=settings["t_final"],
         output=lambda t, x: model.C @ x,                                   # [a_zv, q]
         controller_input=lambda t, y: np.array([step - y[0], y[1]]),        # [e, q]
         method=settings["method"], dt=settings["dt"], iteration=settings.get("iteration", "fixed-point"),
-        record=lambda t, x, y, trajectory=trajectory: np.array(trajectory(t), float),
-        admissible=lambda t, x, y, trajectory=trajectory: box.contains(np.array(trajectory(t), float), tol=1e-9))
+        record=lambda t, x, y, p=p: p(t),
+        admissible=lambda t, x, y, p=p: box.contains(p(t), tol=1e-9))
     a_zv = result.y[0]
     arrays.update({f"{name}_t": result.t, f"{name}_a_zv": a_zv, f"{name}_q": result.y[1],
                    f"{name}_delta_m": result.u[0], f"{name}_parameters": result.recorded})
