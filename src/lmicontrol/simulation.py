@@ -341,12 +341,12 @@ class SimulationResult:
 # Closed-loop vector field
 # ---------------------------------------------------------------------------
 class _LastEvaluation:
-    """The combined state ``z`` of the latest closed-loop evaluation and the controller matrices used in it."""
+    """The combined state ``z`` of the latest closed-loop evaluation and the controller's ``(C_k, D_k)`` in it."""
 
-    __slots__ = ("z", "matrices")
+    __slots__ = ("z", "output_matrices")
 
     def __init__(self):
-        self.z = self.matrices = None
+        self.z = self.output_matrices = None
 
 
 def _closed_loop_vector_field(plant, output, controller_input, plant_input, controller, n_x):
@@ -382,8 +382,8 @@ def _closed_loop_vector_field(plant, output, controller_input, plant_input, cont
             xk = z[n_x:]
             y = output(t, x)
             e = controller_input(t, y)
-            A, B, C, D = last.matrices = controller.matrices(t, x, y)
-            last.z = z
+            A, B, C, D = controller.matrices(t, x, y)
+            last.z, last.output_matrices = z, (C, D)
             u = C @ xk + D @ e
             v = u if identity_input else plant_input(t, u)
             return np.concatenate((plant(t, x, v), A @ xk + B @ e))
@@ -391,23 +391,23 @@ def _closed_loop_vector_field(plant, output, controller_input, plant_input, cont
 
 
 class _GridMatrices:
-    """The scheduled controller's matrices at the trapezoidal grid points, as the integrator evaluated them.
+    """The scheduled controller's output matrices ``(C_k, D_k)`` at the trapezoidal grid points, as evaluated.
 
     :meth:`store` is called with each accepted ``(t_k, z_k)``.  The trapezoidal
     rule's last evaluation of a step is at the accepted state, so the matrices
     are those of ``last``, and :func:`_assemble_result` need not evaluate the
     controller again at the output times (a state that was not the last
-    evaluated one is evaluated once more).
+    evaluated one is evaluated once more).  ``A_k, B_k`` are not kept.
     """
 
     def __init__(self, F, last, n_t):
         self._F, self._last = F, last
-        self.matrices = [None] * n_t
+        self.output_matrices = [None] * n_t
 
     def store(self, k, t, z):
         if self._last.z is not z:
             self._F(t, z)
-        self.matrices[k] = self._last.matrices
+        self.output_matrices[k] = self._last.output_matrices
 
 
 def _finite_difference_jacobian(F, t, z, fz):
@@ -812,7 +812,7 @@ def simulate_closed_loop(plant: Callable, controller, x0, t_final: float, *,
     grid_matrices = None
     if method == "trapezoidal":
         if output_times is None and not controller.is_constant:
-            grid_matrices = _GridMatrices(F, last, t_grid.size)   # outputs on the grid: keep K(rho_k)
+            grid_matrices = _GridMatrices(F, last, t_grid.size)   # outputs on the grid: keep C_k, D_k
         Z, Z_dot, st = _trapezoidal(F, z0, t_grid, tol=tol, max_iter=max_iter, iteration=iteration,
                                     initial_guess=initial_guess, jacobian=jacobian,
                                     observe=None if grid_matrices is None else grid_matrices.store)
@@ -850,7 +850,7 @@ def _assemble_result(t_out, Z_out, n_x, controller, output_fn, g, plant_input,
                      record, admissible, raise_on_violation, stats, grid_matrices=None) -> SimulationResult:
     """Recompute ``y, e, u, v`` (and the optional signals) at the output times.
 
-    A scheduled controller's matrices come from ``grid_matrices`` (a
+    A scheduled controller's ``C_k, D_k`` come from ``grid_matrices`` (a
     :class:`_GridMatrices` of the integration, output times = grid) when given,
     else from ``controller.matrices`` at each output time.
     """
@@ -868,8 +868,10 @@ def _assemble_result(t_out, Z_out, n_x, controller, output_fn, g, plant_input,
         U[:] = C @ XK + D @ E                               # vectorized over time
     else:
         for i in range(n_t):
-            _, _, C, D = (grid_matrices.matrices[i] if grid_matrices is not None
-                          else controller.matrices(t_out[i], X[:, i], Y[:, i]))
+            if grid_matrices is not None:
+                C, D = grid_matrices.output_matrices[i]
+            else:
+                _, _, C, D = controller.matrices(t_out[i], X[:, i], Y[:, i])
             U[:, i] = C @ XK[:, i] + D @ E[:, i]
     if plant_input is None:
         V = U
