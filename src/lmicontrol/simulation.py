@@ -49,7 +49,7 @@ Arrays in :class:`SimulationResult` follow the python-control convention of
 Public API::
 
     LTIController(sys)
-    ScheduledController(matrices, scheduling, name=None)
+    ScheduledController(matrices, scheduling, name=None, cache=True)
     tracking_error(reference) -> g(t, y)
     simulate_closed_loop(plant, controller, x0, t_final, *, output=None,
                          controller_input=None, plant_input=None, xk0=None,
@@ -73,6 +73,7 @@ import scipy.interpolate
 import scipy.linalg
 
 from .errors import ConfigError, SimulationError
+from .trajectories import repeat_last
 
 __all__ = [
     "LTIController",
@@ -166,6 +167,14 @@ class ScheduledController:
         exogenously scheduled one.
     name : str, optional
         Used in error messages.
+    cache : bool
+        Keep the matrices of the last scheduling value and return them again
+        while ``rho`` stays the same, bit for bit (default).  The integrator
+        evaluates the loop several times at one ``t_{k+1}`` (the iterations of
+        (2.5.3), the finite-difference Jacobian), and a ``rho`` that depends on
+        ``t`` only, or on plant states that did not move, repeats.  Requires
+        ``matrices`` to be a pure function of ``rho`` and the caller not to
+        modify the returned arrays; ``False`` evaluates ``matrices`` at every call.
 
     Notes
     -----
@@ -176,18 +185,26 @@ class ScheduledController:
 
     is_constant = False
 
-    def __init__(self, matrices: Callable, scheduling: Callable, name: Optional[str] = None):
+    def __init__(self, matrices: Callable, scheduling: Callable, name: Optional[str] = None,
+                 cache: bool = True):
         if not callable(matrices) or not callable(scheduling):
             raise ConfigError("ScheduledController needs callables matrices(rho) and "
                               "scheduling(t, x, y)")
-        self._matrices_of = matrices
         self.scheduling = scheduling
         self.name = name or "ScheduledController"
+        self.cache = bool(cache)
         self.nstates = self.ninputs = self.noutputs = None
+        self._evaluate = repeat_last(matrices) if self.cache else matrices
 
     def matrices(self, t, x, y):
-        """Return ``(A_k, B_k, C_k, D_k)`` at ``rho = scheduling(t, x, y)``."""
-        return self._matrices_of(self.scheduling(t, x, y))
+        """Return ``(A_k, B_k, C_k, D_k)`` at ``rho = scheduling(t, x, y)``.
+
+        With ``cache``, a ``rho`` whose float64 representation equals the last
+        one byte for byte (so ``-0.0`` and ``0.0`` differ, as they may for
+        ``matrices``) returns the last matrices without calling ``matrices``
+        (:func:`lmicontrol.trajectories.repeat_last`).
+        """
+        return self._evaluate(self.scheduling(t, x, y))
 
     def _establish_sizes(self, t, x, y):
         A, B, C, D = _as_matrices(*self.matrices(t, x, y), where=self.name)
@@ -323,13 +340,25 @@ class SimulationResult:
 # ---------------------------------------------------------------------------
 # Closed-loop vector field
 # ---------------------------------------------------------------------------
+class _LastEvaluation:
+    """The combined state ``z`` of the latest closed-loop evaluation and the controller's ``(C_k, D_k)`` in it."""
+
+    __slots__ = ("z", "output_matrices")
+
+    def __init__(self):
+        self.z = self.output_matrices = None
+
+
 def _closed_loop_vector_field(plant, output, controller_input, plant_input, controller, n_x):
-    """Build ``F(t, z)`` for the combined state ``z = [x, xk]``.
+    """Build ``F(t, z)`` for the combined state ``z = [x, xk]``, and the record of its last evaluation.
 
     For an :class:`LTIController` the constant matrices are bound once so that
     the per-evaluation cost is a handful of small matrix-vector products.
+    Returns ``(F, last)``, ``last`` a :class:`_LastEvaluation` that ``F`` of a
+    scheduled controller overwrites at every call.
     """
     identity_input = plant_input is None
+    last = _LastEvaluation()
     if controller.is_constant:
         A, B, C, D = controller.matrices(0.0, None, None)
         n_u = D.shape[0]
@@ -354,10 +383,31 @@ def _closed_loop_vector_field(plant, output, controller_input, plant_input, cont
             y = output(t, x)
             e = controller_input(t, y)
             A, B, C, D = controller.matrices(t, x, y)
+            last.z, last.output_matrices = z, (C, D)
             u = C @ xk + D @ e
             v = u if identity_input else plant_input(t, u)
             return np.concatenate((plant(t, x, v), A @ xk + B @ e))
-    return F
+    return F, last
+
+
+class _GridMatrices:
+    """The scheduled controller's output matrices ``(C_k, D_k)`` at the trapezoidal grid points, as evaluated.
+
+    :meth:`store` is called with each accepted ``(t_k, z_k)``.  The trapezoidal
+    rule's last evaluation of a step is at the accepted state, so the matrices
+    are those of ``last``, and :func:`_assemble_result` need not evaluate the
+    controller again at the output times (a state that was not the last
+    evaluated one is evaluated once more).  ``A_k, B_k`` are not kept.
+    """
+
+    def __init__(self, F, last, n_t):
+        self._F, self._last = F, last
+        self.output_matrices = [None] * n_t
+
+    def store(self, k, t, z):
+        if self._last.z is not z:
+            self._F(t, z)
+        self.output_matrices[k] = self._last.output_matrices
 
 
 def _finite_difference_jacobian(F, t, z, fz):
@@ -379,10 +429,12 @@ def _finite_difference_jacobian(F, t, z, fz):
 # ---------------------------------------------------------------------------
 # Trapezoidal rule of section 2.5 (hand-written)
 # ---------------------------------------------------------------------------
-def _trapezoidal(F, z0, t_grid, *, tol, max_iter, iteration, initial_guess, jacobian):
+def _trapezoidal(F, z0, t_grid, *, tol, max_iter, iteration, initial_guess, jacobian, observe=None):
     """Integrate ``z' = F(t, z)`` on ``t_grid`` with the trapezoidal rule (2.5.1).
 
     Returns the states and derivatives at every grid point and the statistics.
+    ``observe(k, t_k, z_k)``, if given, is called with every accepted state
+    right after the last evaluation of ``F`` at it.
     """
     n_steps = t_grid.size - 1
     T = float(t_grid[1] - t_grid[0])
@@ -396,6 +448,8 @@ def _trapezoidal(F, z0, t_grid, *, tol, max_iter, iteration, initial_guess, jaco
         raise SimulationError(f"closed-loop derivative has shape {f.shape}, expected {z.shape}: "
                               "check that plant(t, x, u) returns one derivative per plant state")
     Z[0], Z_dot[0] = z, f
+    if observe is not None:
+        observe(0, t_grid[0], z)
     n_fev, n_jev, n_lu = 1, 0, 0
     max_used, total_used = 0, 0
     use_euler = initial_guess == "euler"
@@ -416,7 +470,7 @@ def _trapezoidal(F, z0, t_grid, *, tol, max_iter, iteration, initial_guess, jaco
             previous_delta, ratio = np.nan, np.nan
             for i in range(1, max_iter + 1):
                 z_next = base + half_T * f_new
-                delta = float(np.max(np.abs(z_next - z_new)))
+                delta = float(np.abs(z_next - z_new).max())
                 z_new = z_next
                 f_new = F(t1, z_new)
                 n_fev += 1
@@ -445,7 +499,9 @@ def _trapezoidal(F, z0, t_grid, *, tol, max_iter, iteration, initial_guess, jaco
                             f"trapezoidal rule: the Jacobian of the closed loop is not finite at "
                             f"t = {t_grid[k]:.6g} s (dt = {T:.3g} s, max |z| = "
                             f"{np.max(np.abs(z_new)):.3g}); the state is escaping to infinity")
-                    lu = scipy.linalg.lu_factor(eye - half_T * J, check_finite=False)
+                    lu, piv = scipy.linalg.lu_factor(eye - half_T * J, check_finite=False)
+                    # the LAPACK solve of scipy.linalg.lu_solve, without its per-call checks
+                    getrs, = scipy.linalg.get_lapack_funcs(("getrs",), (lu,))
                     n_lu += 1
                     fresh = True
                 else:
@@ -455,11 +511,14 @@ def _trapezoidal(F, z0, t_grid, *, tol, max_iter, iteration, initial_guess, jaco
                 # a stale Jacobian gets a few iterations before it is refreshed
                 for i in range(1, (max_iter if fresh else min(max_iter, 5)) + 1):
                     residual = z_try - base - half_T * f_try
-                    dz = scipy.linalg.lu_solve(lu, -residual, check_finite=False)
+                    dz, info = getrs(lu, piv, -residual)
+                    if info != 0:
+                        raise SimulationError(f"trapezoidal rule: LAPACK getrs failed (info = {info}) at "
+                                              f"t = {t_grid[k]:.6g} s")
                     z_try = z_try + dz
                     f_try = F(t1, z_try)
                     n_fev += 1
-                    delta = float(np.max(np.abs(dz)))
+                    delta = float(np.abs(dz).max())
                     if delta <= tol or not np.isfinite(delta):
                         break
                 if delta <= tol:
@@ -477,13 +536,15 @@ def _trapezoidal(F, z0, t_grid, *, tol, max_iter, iteration, initial_guess, jaco
                     f"correction {delta:.3g} > tol = {tol:.3g}.  The closed loop may have left its "
                     "domain of definition or escaped to infinity; try a smaller dt or check the "
                     "controller/plant.")
-        if not np.all(np.isfinite(z_new)):
+        if not np.isfinite(z_new).all():
             raise SimulationError(f"trapezoidal rule: state became non-finite at t = {t1:.6g} s "
                                   f"(dt = {T:.3g} s); the closed loop is unstable or dt too large")
         max_used = max(max_used, i)
         total_used += i
         z, f = z_new, np.asarray(f_new, dtype=float)   # x_{k+1} is stored and becomes x_k
         Z[k + 1], Z_dot[k + 1] = z, f
+        if observe is not None:
+            observe(k + 1, t1, z)
 
     stats = dict(n_steps=n_steps, dt=T, n_fev=n_fev, n_jev=n_jev, n_lu=n_lu,
                  max_iterations=max_used, mean_iterations=total_used / max(n_steps, 1))
@@ -730,7 +791,7 @@ def simulate_closed_loop(plant: Callable, controller, x0, t_final: float, *,
         raise ConfigError(f"xk0 has {xk0.size} entries, the controller has {n_k} states")
     z0 = np.concatenate((x0, xk0))
 
-    F = _closed_loop_vector_field(plant, output_fn, g, plant_input, controller, n_x)
+    F, last = _closed_loop_vector_field(plant, output_fn, g, plant_input, controller, n_x)
 
     # -- time grid -----------------------------------------------------------
     n_steps = max(int(np.ceil(t_final / dt - 1e-9)), 1)
@@ -748,9 +809,13 @@ def simulate_closed_loop(plant: Callable, controller, x0, t_final: float, *,
 
     # -- integrate ----------------------------------------------------------
     start = _time.perf_counter()
+    grid_matrices = None
     if method == "trapezoidal":
+        if output_times is None and not controller.is_constant:
+            grid_matrices = _GridMatrices(F, last, t_grid.size)   # outputs on the grid: keep C_k, D_k
         Z, Z_dot, st = _trapezoidal(F, z0, t_grid, tol=tol, max_iter=max_iter, iteration=iteration,
-                                    initial_guess=initial_guess, jacobian=jacobian)
+                                    initial_guess=initial_guess, jacobian=jacobian,
+                                    observe=None if grid_matrices is None else grid_matrices.store)
         wall = _time.perf_counter() - start
         if output_times is None:
             Z_out = Z.T
@@ -778,12 +843,17 @@ def simulate_closed_loop(plant: Callable, controller, x0, t_final: float, *,
                                 n_lu=int(sol.nlu), wall_time=wall, message=str(sol.message))
 
     return _assemble_result(t_out, Z_out, n_x, controller, output_fn, g, plant_input,
-                            record, admissible, raise_on_violation, stats)
+                            record, admissible, raise_on_violation, stats, grid_matrices)
 
 
 def _assemble_result(t_out, Z_out, n_x, controller, output_fn, g, plant_input,
-                     record, admissible, raise_on_violation, stats) -> SimulationResult:
-    """Recompute ``y, e, u, v`` (and the optional signals) at the output times."""
+                     record, admissible, raise_on_violation, stats, grid_matrices=None) -> SimulationResult:
+    """Recompute ``y, e, u, v`` (and the optional signals) at the output times.
+
+    A scheduled controller's ``C_k, D_k`` come from ``grid_matrices`` (a
+    :class:`_GridMatrices` of the integration, output times = grid) when given,
+    else from ``controller.matrices`` at each output time.
+    """
     X = np.ascontiguousarray(Z_out[:n_x])
     XK = np.ascontiguousarray(Z_out[n_x:])
     n_t = t_out.size
@@ -798,21 +868,27 @@ def _assemble_result(t_out, Z_out, n_x, controller, output_fn, g, plant_input,
         U[:] = C @ XK + D @ E                               # vectorized over time
     else:
         for i in range(n_t):
-            _, _, C, D = controller.matrices(t_out[i], X[:, i], Y[:, i])
+            if grid_matrices is not None:
+                C, D = grid_matrices.output_matrices[i]
+            else:
+                _, _, C, D = controller.matrices(t_out[i], X[:, i], Y[:, i])
             U[:, i] = C @ XK[:, i] + D @ E[:, i]
     if plant_input is None:
         V = U
     else:
         V = np.column_stack([np.asarray(plant_input(t_out[i], U[:, i]), dtype=float).ravel()
                              for i in range(n_t)])
-    recorded = None
-    if record is not None:
-        recorded = np.column_stack([np.atleast_1d(np.asarray(record(t_out[i], X[:, i], Y[:, i]),
-                                                             dtype=float)).ravel()
-                                    for i in range(n_t)])
+    # record and admissible in one pass over the output times: both often read the same p(t)
+    records, checks = [], []
+    for i in range(n_t if record is not None or admissible is not None else 0):
+        if record is not None:
+            records.append(np.atleast_1d(np.asarray(record(t_out[i], X[:, i], Y[:, i]), dtype=float)).ravel())
+        if admissible is not None:
+            checks.append(bool(admissible(t_out[i], X[:, i], Y[:, i])))
+    recorded = None if record is None else np.column_stack(records)
     ok = None
     if admissible is not None:
-        ok = np.array([bool(admissible(t_out[i], X[:, i], Y[:, i])) for i in range(n_t)])
+        ok = np.array(checks)
         if raise_on_violation and not ok.all():
             i = int(np.argmin(ok))
             raise SimulationError(
