@@ -616,6 +616,16 @@ class _DGLmi:
 
 
 # ===================================================================================== lower bound
+def _vnorm(x):
+    """``np.linalg.norm(x)`` of a complex vector by numpy's own arithmetic (the fast path of
+    ``norm``: ``sqrt(Re x . Re x + Im x . Im x)`` of the raveled ``x``), without its argument handling:
+    the same value bit for bit at a fraction of the call cost (the lower bound's local
+    optimization evaluates it a million times per sweep)."""
+    x = x.ravel(order="K")
+    xr, xi = x.real, x.imag
+    return np.sqrt(xr.dot(xr) + xi.dot(xi))
+
+
 class _QParams:
     """Real parameters ``p`` of an admissible ``Q`` (``sigma_max(Q) <= 1``) and the derivatives of an
     eigenvalue of ``M Q``.
@@ -648,6 +658,7 @@ class _QParams:
         self.lo, self.hi = lo, hi
         self.bounds = sopt.Bounds(lo, hi)
         self.slices = [(bs.w_slice(i), bs.z_slice(i)) for i in range(len(bs))]
+        self.eyes = [np.eye(b.n_w) for b in bs.blocks]
 
     def _UV(self, p, i, o):
         b = self.bs.blocks[i]
@@ -656,21 +667,32 @@ class _QParams:
         V = p[o + 2 * nw:o + 2 * nw + nz] + 1j * p[o + 2 * nw + nz:o + 2 * (nw + nz)]
         return U, V
 
-    def Q(self, p):
+    def full_vectors(self, p):
+        """Per full block ``i``: ``(U, V, |U|, |V|)`` of ``p`` (shared by :meth:`Q` and :meth:`dlambda`)."""
+        out = {}
+        for kind, i, o, _ in self.layout:
+            if kind == "full":
+                U, V = self._UV(p, i, o)
+                out[i] = (U, V, _vnorm(U), _vnorm(V))
+        return out
+
+    def Q(self, p, full=None):
+        """``Q(p)`` (``n_w x n_z``); ``full``: :meth:`full_vectors` of ``p`` if already computed."""
         bs = self.bs
+        if full is None:
+            full = self.full_vectors(p)
         Q = np.zeros((bs.n_w, bs.n_z), complex)
         for kind, i, o, _ in self.layout:
             ws, zs = self.slices[i]
-            n = bs.blocks[i].n_w
             if kind == "real":
-                Q[ws, zs] = p[o] * np.eye(n)
+                Q[ws, zs] = p[o] * self.eyes[i]
             elif kind == "complex":
-                Q[ws, zs] = np.exp(1j * p[o]) * np.eye(n)
+                Q[ws, zs] = np.exp(1j * p[o]) * self.eyes[i]
             else:
-                U, V = self._UV(p, i, o)
-                nu, nv = np.linalg.norm(U), np.linalg.norm(V)
+                U, V, nu, nv = full[i]
                 if nu > 0 and nv > 0:
-                    Q[ws, zs] = np.outer(U / nu, V.conj() / nv)
+                    # np.outer(U / nu, V.conj() / nv) without its argument handling (same products)
+                    Q[ws, zs] = (U / nu)[:, None] * (V.conj() / nv)
         return Q
 
     def params(self, Q):
@@ -717,11 +739,13 @@ class _QParams:
                 p[o] = rng.uniform(-np.pi, np.pi)
         return p
 
-    def dlambda(self, p, yhat, x, c):
+    def dlambda(self, p, yhat, x, c, full=None):
         """Complex ``d lambda / d p`` for ``lambda`` with right vector ``x`` (``M Q x = lambda x``),
         ``yhat = M^H y`` (``y`` the left vector) and ``c = y^H x``:
-        ``d lambda = y^H M dQ x / c``."""
+        ``d lambda = y^H M dQ x / c``; ``full``: :meth:`full_vectors` of ``p`` if already computed."""
         bs = self.bs
+        if full is None:
+            full = self.full_vectors(p)
         out = np.zeros(self.n, complex)
         for kind, i, o, _ in self.layout:
             ws, zs = self.slices[i]
@@ -733,8 +757,7 @@ class _QParams:
             else:
                 b = bs.blocks[i]
                 nw, nz = b.n_w, b.n_z
-                U, V = self._UV(p, i, o)
-                ru, rv = np.linalg.norm(U), np.linalg.norm(V)
+                U, V, ru, rv = full[i]
                 if ru == 0 or rv == 0:
                     continue
                 u, v = U / ru, V / rv
@@ -762,7 +785,8 @@ class _EigenTracker:
     def eval(self, p):
         key = p.tobytes()
         if key != self._key:
-            A = self.M @ self.qp.Q(p)
+            full = self.qp.full_vectors(p)
+            A = self.M @ self.qp.Q(p, full)
             lam, VR = np.linalg.eig(A)
             k = int(np.argmin(np.abs(lam - self.ref)))
             x = VR[:, k]
@@ -770,8 +794,8 @@ class _EigenTracker:
             try:
                 # left eigenvector y^H = row k of VR^-1 (then y^H x = 1); no derivative if defective
                 Yh = np.linalg.inv(VR)
-                if np.linalg.norm(Yh[k]) * np.linalg.norm(x) < 1e10:
-                    grad = self.qp.dlambda(p, self.M.conj().T @ Yh[k].conj(), x, 1.0)
+                if _vnorm(Yh[k]) * _vnorm(x) < 1e10:
+                    grad = self.qp.dlambda(p, self.M.conj().T @ Yh[k].conj(), x, 1.0, full)
             except np.linalg.LinAlgError:
                 pass
             self._key, self._val = key, (lam[k], grad)
@@ -922,11 +946,42 @@ def mixed_mu_lower_bound(M, blocks: BlockStructure, *, options: MixedMuOptions |
     opts = options or _DEFAULT
     bs = _check_structure(blocks)
     M = bs.check_matrix(M)
+    return _lower_bound(M, bs, opts, starts, target, power_start, None)
+
+
+class _LowerMemo:
+    """Results of the pure steps of :func:`mixed_mu_lower_bound` for one matrix ``M``, shared by the
+    calls of :func:`mixed_mu_bounds` (structured starts, then the gap-refining starts, which repeat
+    the power-iteration start and often some local maximizations): the complex power iteration's
+    perturbation and each local maximization by its start (``_local_lower`` depends only on ``M``,
+    the structure, the start and ``lower_iter``)."""
+
+    def __init__(self):
+        self.power = None                    # (Dc,) once computed
+        self.local = {}
+
+    def power_start(self, M, bs, seed):
+        if self.power is None:
+            self.power = (mu_lower_bound(M, bs, n_random=1, seed=seed, max_iter=100)[1],)
+        return self.power[0]
+
+    def local_lower(self, M, qp, p0, opts):
+        key = np.asarray(p0, float).tobytes()
+        if key not in self.local:
+            self.local[key] = _local_lower(M, qp, p0, opts)
+        return self.local[key]
+
+
+def _lower_bound(M, bs, opts, starts, target, power_start, memo):
+    """:func:`mixed_mu_lower_bound` of the checked ``M``; ``memo``: a :class:`_LowerMemo` of this ``M``
+    (and of options with the same ``lower_iter`` and ``seed``) or None."""
+    if memo is None:
+        memo = _LowerMemo()
     qp = _QParams(bs)
     rng = np.random.default_rng(opts.seed)
     todo = [qp.params(_unit(bs, np.asarray(S, complex))) for S in starts]
     if power_start:   # complex power iteration (real blocks treated as complex), projected on the reals
-        _, Dc, _ = mu_lower_bound(M, bs, n_random=1, seed=opts.seed, max_iter=100)
+        Dc = memo.power_start(M, bs, opts.seed)
         if Dc is not None:
             todo.append(qp.params(_unit(bs, Dc)))
     # the complex blocks of the structured starts with the real scalars at vertices (worst cases often
@@ -948,7 +1003,7 @@ def mixed_mu_lower_bound(M, blocks: BlockStructure, *, options: MixedMuOptions |
         if target is not None and best[0] >= target * (1 - 1e-6):
             break
         tried += 1
-        got = _local_lower(M, qp, p0, opts)
+        got = memo.local_lower(M, qp, p0, opts)
         if got[0] > best[0]:
             best = got
     return best[0], best[1], {"starts": tried}
@@ -1185,16 +1240,15 @@ def mixed_mu_bounds(M, blocks: BlockStructure, *, options: MixedMuOptions | None
     #    the complex power iteration
     starts = [warm.perturbation] if warm is not None and warm.perturbation is not None else []
     starts.append(_null_vector_start(M, bs, cert0))
-    lower, Delta, linfo = mixed_mu_lower_bound(M, bs, options=replace(opts, n_random=0, n_vertex=0),
-                                               starts=starts, target=cert0.beta)
+    memo = _LowerMemo()
+    lower, Delta, linfo = _lower_bound(M, bs, replace(opts, n_random=0, n_vertex=0), starts, cert0.beta, True, memo)
     info = {"lower_starts": linfo["starts"]}
     # 2. D-G LMI iteration
     cert, uinfo = _improve_upper(M, bs, opts, lower, cert0, start)
     info.update(uinfo)
     # 3. a gap remains: the final certificate's near-null vector, vertex and random starts
     if opts.refine_lower and cert.beta - lower > opts.rtol * cert.beta:
-        l2, D2, i2 = mixed_mu_lower_bound(M, bs, options=opts, starts=[_null_vector_start(M, bs, cert)],
-                                          target=cert.beta)
+        l2, D2, i2 = _lower_bound(M, bs, opts, [_null_vector_start(M, bs, cert)], cert.beta, True, memo)
         info["lower_starts"] += i2["starts"]
         if l2 > lower:
             lower, Delta = l2, D2

@@ -75,6 +75,7 @@ constant complex ``Delta`` at one frequency, like the mu-Toolbox's ``dypert``).
 """
 from __future__ import annotations
 
+import math
 import warnings
 from dataclasses import dataclass, field
 from typing import Sequence
@@ -686,17 +687,19 @@ def _align_layout(bs):
 def _delta_align(bs, a, w, layout=None):
     """Unit structured Delta (n_w x n_z) aligning Delta a with w (blocks with a_i or w_i = 0 -> 0)."""
     D = np.zeros((bs.n_w, bs.n_z), complex)
+    vdot, sqrt = np.vdot, math.sqrt           # math.sqrt: correctly rounded, as np.sqrt
     for full, zs, ws, eye in (layout or _align_layout(bs)):
         ai, wi = a[zs], w[ws]
         if full:
-            na = np.sqrt(np.vdot(ai, ai).real)
-            nw = np.sqrt(np.vdot(wi, wi).real)
+            na = sqrt(vdot(ai, ai).real)
+            nw = sqrt(vdot(wi, wi).real)
             if na > 0 and nw > 0:
-                D[ws, zs] = np.outer(wi / (na * nw), ai.conj())
+                # np.outer(wi / (na * nw), ai.conj()) without its argument handling (same products)
+                D[ws, zs] = (wi / (na * nw))[:, None] * ai.conj()
         else:
-            c = np.vdot(ai, wi)                      # a_i^H w_i
-            delta = c / abs(c) if abs(c) > 0 else 1.0
-            D[ws, zs] = delta * eye
+            c = vdot(ai, wi)                         # a_i^H w_i
+            ac = abs(c)
+            D[ws, zs] = (c / ac if ac > 0 else 1.0) * eye
     return D
 
 
@@ -704,6 +707,23 @@ def _rho_delta(M, Delta):
     lam = np.linalg.eigvals(M @ Delta)
     i = int(np.argmax(np.abs(lam)))
     return float(abs(lam[i])), lam[i]
+
+
+def _spectral_radii(products):
+    """``(rho, lambda)`` of each matrix of ``products`` (largest-magnitude eigenvalue, first one on ties).
+
+    One stacked ``np.linalg.eigvals`` call: numpy runs the same LAPACK routine
+    (``zgeev``) on a copy of each matrix, so every value equals the one of
+    :func:`_rho_delta` on that matrix bit for bit (``tests/unit/test_mu_speed.py``).
+    """
+    if not products:
+        return []
+    lams = np.linalg.eigvals(np.array(products))
+    out = []
+    for lam in lams:
+        i = int(np.argmax(np.abs(lam)))
+        out.append((float(abs(lam[i])), lam[i]))
+    return out
 
 
 def mu_lower_bound(M, blocks: BlockStructure, *, starts=None, n_random: int = 4, max_iter: int = 300,
@@ -753,6 +773,9 @@ def mu_lower_bound(M, blocks: BlockStructure, *, starts=None, n_random: int = 4,
             break
         b = np.asarray(b, complex); w = np.asarray(w, complex)
         beta_old = -1.0
+        # the iteration does not depend on the eigenvalues: those of all iterates of this start are
+        # computed in one stacked call after it (same values, same order of comparison)
+        deltas, products = [], []
         for it in range(max_iter):
             a = M @ b
             na = np.sqrt(np.vdot(a, a).real)
@@ -768,9 +791,7 @@ def mu_lower_bound(M, blocks: BlockStructure, *, starts=None, n_random: int = 4,
             w /= nw_
             Delta = _delta_align(blocks, a, w, layout)
             b = Delta @ a                            # b = Delta a
-            rho, lam = _rho_delta(M, Delta)
-            if rho > best[0]:
-                best = (rho, Delta, lam)
+            deltas.append(Delta); products.append(M @ Delta)
             beta = na
             if abs(beta - beta_old) <= tol * max(beta, 1e-300):
                 break
@@ -779,6 +800,9 @@ def mu_lower_bound(M, blocks: BlockStructure, *, starts=None, n_random: int = 4,
             if nb == 0:
                 break
             b /= nb
+        for Delta, (rho, lam) in zip(deltas, _spectral_radii(products)):
+            if rho > best[0]:
+                best = (rho, Delta, lam)
         iters.append(it + 1)
     lower, Delta, lam = best
     info = {"iterations": iters, "starts": len(starts)}
@@ -816,6 +840,14 @@ def mu_bounds(M, blocks: BlockStructure, *, logd0=None, lmi: bool | str = "auto"
     -------
     MuBounds
     """
+    return _mu_bounds(M, blocks, None, logd0=logd0, lmi=lmi, gap_rtol=gap_rtol, lmi_rtol=lmi_rtol,
+                      n_random=n_random, seed=seed, max_iter=max_iter)
+
+
+def _mu_bounds(M, blocks, fast, *, logd0=None, lmi="auto", gap_rtol=1e-3, lmi_rtol=1e-5, n_random=4, seed=0,
+               max_iter=300):
+    """:func:`mu_bounds`; ``fast``: the result of ``mu_upper_bound(M, blocks, logd0=logd0, lmi=False)``
+    when the caller has it already (step 1 is then not repeated), else None."""
     bs = blocks
     M = bs.check_matrix(M)
     if not np.any(M):
@@ -824,7 +856,7 @@ def mu_bounds(M, blocks: BlockStructure, *, logd0=None, lmi: bool | str = "auto"
         DL, DR = bs.scaling_matrices(ds)
         return MuBounds(0.0, 0.0, ds, DL, DR, None, {"method": ["zero"]})
     # 1. fast upper bound (Osborne + BFGS on scalar scalings)
-    ub, ds, uinfo = mu_upper_bound(M, bs, logd0=logd0, lmi=False)
+    ub, ds, uinfo = mu_upper_bound(M, bs, logd0=logd0, lmi=False) if fast is None else fast
 
     def starts_from(ds):
         DL, DR = bs.scaling_matrices(ds)
@@ -1262,11 +1294,12 @@ def _below_one(S, bs, logd, mu_options):
     (near 1, or repeated blocks) :func:`mu_bounds` with ``mu_options`` decides, so the
     verdict is the one of :func:`mu_bounds` wherever its LMI polish could change it.
     """
-    ub, ds, _ = mu_upper_bound(S, bs, logd0=logd, lmi=False)
+    fast = mu_upper_bound(S, bs, logd0=logd, lmi=False)
+    ub, ds, _ = fast
     gap = float(mu_options.get("gap_rtol", 1e-3))
     if ub < 1.0 or (bs.all_full and mu_options.get("lmi", "auto") is not True and ub > 1.0 / (1.0 - 10 * gap)):
         return ub < 1.0, ds
-    r = mu_bounds(S, bs, logd0=logd, **mu_options)
+    r = _mu_bounds(S, bs, fast, logd0=logd, **mu_options)    # its first step is the bound just computed
     return r.upper < 1.0, r.dscales
 
 
