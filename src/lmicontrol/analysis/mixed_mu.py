@@ -691,8 +691,7 @@ class _QParams:
             else:
                 U, V, nu, nv = full[i]
                 if nu > 0 and nv > 0:
-                    # np.outer(U / nu, V.conj() / nv) without its argument handling (same products)
-                    Q[ws, zs] = (U / nu)[:, None] * (V.conj() / nv)
+                    Q[ws, zs] = np.outer(U / nu, V.conj() / nv)
         return Q
 
     def params(self, Q):

@@ -694,8 +694,7 @@ def _delta_align(bs, a, w, layout=None):
             na = sqrt(vdot(ai, ai).real)
             nw = sqrt(vdot(wi, wi).real)
             if na > 0 and nw > 0:
-                # np.outer(wi / (na * nw), ai.conj()) without its argument handling (same products)
-                D[ws, zs] = (wi / (na * nw))[:, None] * ai.conj()
+                D[ws, zs] = np.outer(wi / (na * nw), ai.conj())
         else:
             c = vdot(ai, wi)                         # a_i^H w_i
             ac = abs(c)
