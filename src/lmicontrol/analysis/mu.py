@@ -702,18 +702,12 @@ def _delta_align(bs, a, w, layout=None):
     return D
 
 
-def _rho_delta(M, Delta):
-    lam = np.linalg.eigvals(M @ Delta)
-    i = int(np.argmax(np.abs(lam)))
-    return float(abs(lam[i])), lam[i]
-
-
 def _spectral_radii(products):
     """``(rho, lambda)`` of each matrix of ``products`` (largest-magnitude eigenvalue, first one on ties).
 
     One stacked ``np.linalg.eigvals`` call: numpy runs the same LAPACK routine
-    (``zgeev``) on a copy of each matrix, so every value equals the one of
-    :func:`_rho_delta` on that matrix bit for bit (``tests/unit/test_mu_speed.py``).
+    (``zgeev``) on a copy of each matrix, so every value equals the one of a call on that matrix
+    alone, bit for bit (``tests/unit/test_mu_speed.py``).
     """
     if not products:
         return []
