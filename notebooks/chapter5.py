@@ -146,9 +146,18 @@ show_figures("fig5_12", "fig5_13", "fig5_14", "fig5_15", "fig5_16", "fig5_17", "
 # %%
 table("tables/table5_2.md")
 show_figures("fig5_21", "fig5_22", "fig5_23", "fig5_24")
-lpv = result("manip_lpv/synthesis.json")
-if lpv is not None:
-    print(f"gamma = {lpv['gamma']:.4g} (thesis 1.87: docs/assumptions.md items 33, 35), order {lpv['order']}")
+for design in ("manip_lpv", "manip_lpv_exact"):
+    lpv = result(f"{design}/synthesis.json")
+    if lpv is None:
+        continue
+    # the independent checks of the scheduled controller: frozen points of the true descriptor plant and
+    # quadstab (5.4.21) on the scheduled closed loop
+    print(f"{design}: gamma = {lpv['gamma']:.4g} (LMI {lpv['gamma_lmi']:.4g}; thesis 1.87: docs/assumptions.md "
+          f"items 33-35), order {lpv['order']}, {lpv['n_vertices']} vertices ({lpv['cover']} cover), "
+          f"y = [{', '.join(lpv['measurement'])}]")
+    print(f"  {lpv['frozen_points']} frozen points: all stable {lpv['frozen_all_stable']}, worst norm "
+          f"{lpv['frozen_worst_norm']:.4g}, {lpv['frozen_n_above_gamma']} above gamma; quadstab (5.4.21) "
+          f"certified {lpv['quadstab']} (margin {fmt(lpv['quadstab_margin'])})")
 controller_path = result("manip_lpv/controller.npz")
 if controller_path is not None:
     K = io.read_controller(controller_path)

@@ -20,7 +20,7 @@ for key, color, name in (("poly", "C0", "polytopic (4.2)"), ("lft", "C1", "LFT (
         ax_d.plot(d[f"{traj}_t"], d[f"{traj}_delta_m"], style, color=color, label=label)
 ax_a.axhline(step, color="k", linewidth=0.8, linestyle=":", label="reference")
 ax_a.set_ylabel(r"$a_{zv}$ (normalized)")
-ax_d.set_ylabel(r"$\delta_m$ (fin deflection)")
+ax_d.set_ylabel(r"$\delta_m$ (fin deflection, normalized units)")
 ax_d.set_xlabel("Time (s)")
 ax_a.set_title("Missile autopilot: polytopic against LFT gain scheduling")
 ax_a.legend(loc="lower right", fontsize="small")

@@ -13,7 +13,7 @@ for name, style, label in (("trajectory_1", "-", "trajectory 1"), ("trajectory_2
     ax_d.plot(d[f"{name}_t"], d[f"{name}_delta_m"], style, label=label)
 ax_a.axhline(float(d["reference_step"]), color="k", linewidth=0.8, linestyle=":", label="reference")
 ax_a.set_ylabel(r"$a_{zv}$ (normalized)")
-ax_d.set_ylabel(r"$\delta_m$ (fin deflection)")
+ax_d.set_ylabel(r"$\delta_m$ (fin deflection, normalized units)")
 ax_d.set_xlabel("Time (s)")
 ax_a.set_title("Step response of the gain-scheduled missile autopilot")
 ax_a.legend(loc="lower right")
