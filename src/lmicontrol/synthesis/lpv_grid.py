@@ -858,6 +858,9 @@ class LPVGridController:
         self.fixed = "M" if (self.R_constant and not self.S_constant) else "N"
         self.M0 = U * np.sqrt(sig)[None, :]
         self.N0 = Vt.T * np.sqrt(sig)[None, :]
+        # per-point data of the certificate (it depends on p, p_dot and the fixed R_k, S_k, gamma only):
+        # transformed_lmi by (p, p_dot), M(p), N(p), S(p) B2(p) by p -- keyed on the exact bytes of p, p_dot
+        self._lmi_cache, self._mn_cache = {}, {}
 
     def _rate(self, p, p_dot):
         """``p_dot`` as given, else the identity rate at ``p`` (zero for the other components)."""
@@ -941,7 +944,19 @@ class LPVGridController:
         return psis, Gam, Lam
 
     def transformed_lmi(self, p, p_dot=None):
-        """``(Psi, Gam, Lam, pt, R, S, R_dot, S_dot)``: the congruence-form closed-loop LMI at ``p`` (scaled)."""
+        """``(Psi, Gam, Lam, pt, R, S, R_dot, S_dot)``: the congruence-form closed-loop LMI at ``p`` (scaled).
+
+        Computed once per ``(p, p_dot)`` (cached on their exact bytes; the arrays are read-only).
+        """
+        p = np.asarray(p, float)
+        key = (p.tobytes(), None if p_dot is None else np.asarray(p_dot, float).tobytes())
+        hit = self._lmi_cache.get(key)
+        if hit is None:
+            hit = self._lmi_cache[key] = self._transformed_lmi(p, p_dot)
+        return hit
+
+    def _transformed_lmi(self, p, p_dot):
+        """:meth:`transformed_lmi` computed (not cached): (Apkarian & Adams 1998, (3.13)) in congruence form."""
         ctx = self._ctx
         pt = ctx.point(p, projections=False)
         d = pt.d
@@ -978,6 +993,8 @@ class LPVGridController:
             pt.gam_lam = (np.block([[Z((n, n)), B2], [I(n), Z((n, m2))], [Z((m1, n)), Z((m1, m2))], [Z((p1, n)), D12]]),
                           np.block([[I(n), Z((n, n)), Z((n, m1)), Z((n, p1))], [Z((p2, n)), C2, D21, Z((p2, p1))]]))
         Gam, Lam = pt.gam_lam
+        for X in (Psi, R, S, dR, dS):
+            X.flags.writeable = False
         return Psi, Gam, Lam, pt, R, S, dR, dS
 
     def _MN(self, R, S, dR, dS):
@@ -1108,25 +1125,50 @@ class LPVGridController:
         and checked at ``p_dot``, or, without it, at every rate vertex of the rate
         model (the identity rate where there is one).  Requires ``D22 = 0``.
         """
+        p = np.asarray(p, float)
         vertices = ([np.asarray(p_dot, float)] if p_dot is not None else
-                    list(self._ctx.problem.rates.derivative_vertices(np.asarray(p, float), self._ctx.depends)))
-        worst = -np.inf
+                    list(self._ctx.problem.rates.derivative_vertices(p, self._ctx.depends)))
+        worst, scaled, fixed = -np.inf, None, None
         for v in vertices:
             Psi, Gam, Lam, pt, R, S, dR, dS = self.transformed_lmi(p, v)
             d, sc = pt.d, self._ctx.sc
             if np.any(d["D22"] != 0):
                 raise ConfigError("closed_loop_lmi_max_eig_of: the plant has D22 != 0 (not supported)")
-            AK, BK, CK, DK = (np.asarray(M, float) for M in matrices)
-            w = sc.omega
-            AK, BK, CK = AK / w, BK / np.sqrt(w), CK / np.sqrt(w)
-            BK, CK, DK = BK / sc.sy[None, :], CK / sc.su[:, None], DK / sc.su[:, None] / sc.sy[None, :]
-            M, N, shift = self._MN(R, S, dR, dS)
-            A, B2, C2 = d["A"], d["B2"], d["C2"]
-            Ah = N @ AK @ M.T + N @ BK @ C2 @ R + S @ B2 @ CK @ M.T + S @ (A + B2 @ DK @ C2) @ R - shift
-            Th = np.block([[Ah, N @ BK + S @ B2 @ DK], [CK @ M.T + DK @ C2 @ R, DK]])
+            if scaled is None:                          # the controller in scaled units (the same at every vertex)
+                AK, BK, CK, DK = (np.asarray(M, float) for M in matrices)
+                w = sc.omega
+                AK, BK, CK = AK / w, BK / np.sqrt(w), CK / np.sqrt(w)
+                BK, CK, DK = BK / sc.sy[None, :], CK / sc.su[:, None], DK / sc.su[:, None] / sc.sy[None, :]
+                scaled = AK, BK, CK, DK
+            M, N, SB2 = self._mn_at(p, R, S)
+            if fixed is None:
+                # R, S, M, N do not depend on the rate: only the shift of A^ does
+                A, B2, C2 = d["A"], d["B2"], d["C2"]
+                Ah0 = N @ AK @ M.T + N @ BK @ C2 @ R + SB2 @ CK @ M.T + S @ (A + B2 @ DK @ C2) @ R
+                nk, ny = Ah0.shape[0], DK.shape[1]
+                Th = np.empty((nk + DK.shape[0], nk + ny))
+                Th[:nk, nk:] = N @ BK + SB2 @ DK
+                Th[nk:, :nk] = CK @ M.T + DK @ C2 @ R
+                Th[nk:, nk:] = DK
+                fixed = Ah0
+            Th[:nk, :nk] = fixed - self._shift(R, S, dR, dS)
             G = Gam @ Th @ Lam
             worst = max(worst, float(np.linalg.eigvalsh(_sym(Psi + G + G.T)).max()))
         return worst
+
+    def _shift(self, R, S, dR, dS):
+        """``S R_dot + N M_dot^T`` (:meth:`_MN`) for the fixed factor ``N`` or ``M``."""
+        return -dS @ R if self.fixed == "N" else S @ dR
+
+    def _mn_at(self, p, R, S):
+        """``(M, N, S B2)`` at ``p`` (:meth:`_MN`; ``R = R(p)``, ``S = S(p)``), computed once per ``p``."""
+        key = p.tobytes()
+        hit = self._mn_cache.get(key)
+        if hit is None:
+            n = R.shape[0]
+            M, N, _ = self._MN(R, S, np.zeros((n, n)), np.zeros((n, n)))
+            hit = self._mn_cache[key] = (M, N, S @ self._ctx.point(p, projections=False).d["B2"])
+        return hit
 
     def _lmi_at(self, Th, p, v):
         Psi, Gam, Lam, *_ = self.transformed_lmi(p, v)
