@@ -31,7 +31,7 @@ import numpy as np
 from ..analysis.responses import settling_time
 from ..controllers import Gridded, box_metadata
 from ..errors import ConfigError, LmiControlError, VerificationError
-from ..lft import close_constant_feedback
+from ..lft import ConstantFeedbackPartition
 from .rtac import impulse_initial_state, lft_plant, model as rtac_model
 from ..simulation import ScheduledController, simulate_closed_loop
 from ..synthesis.lpv_grid import (ControllerOptions, LPVGridOptions, LPVGridProblem, LPVGridResult, PolynomialBasis,
@@ -117,10 +117,11 @@ def problem(config: dict, design_id: str = "rtac_lpv", rate_model: str | None = 
     r = lft.r
     keep_in, keep_out = list(range(r, B.shape[1])), list(range(r, C.shape[0]))
     loop = list(range(r))
+    partition = ConstantFeedbackPartition(A, B, C, D, loop, loop, keep_in, keep_out)    # built once
 
     def frozen(p):
-        """Frozen generalized plant ``F_u(P, Theta(p))`` as ``(A, B, C, D)`` (exact, matrix level)."""
-        return close_constant_feedback(A, B, C, D, loop, loop, lft.theta(p), keep_in, keep_out)
+        """Frozen generalized plant ``F_u(P, Theta(p))`` as ``(A, B, C, D)`` (exact, matrix level, (4.3.1))."""
+        return partition.close(lft.theta(p))
 
     return LPVGridProblem(plant=frozen, box=box, nmeas=plant.nmeas, ncon=plant.ncon,
                           R_basis=R_basis, S_basis=S_basis, rates=rates)

@@ -479,6 +479,13 @@ def _sym(M):
     return 0.5 * (M + np.swapaxes(M, -1, -2))
 
 
+def _weighted(w, X):
+    """``sum_k w_k X[k]``: ``np.tensordot(w, X, 1)`` for a vector ``w`` without its argument handling
+    (the same reshape and ``np.dot`` call, hence the same bits)."""
+    k = X.shape[0]
+    return np.dot(np.asarray(w).reshape(1, k), X.reshape(k, -1)).reshape(X.shape[1:])
+
+
 def _partition(P, nmeas, ncon):
     """:func:`~lmicontrol.analysis.verify.partition_plant` for a StateSpace or an ``(A, B, C, D)`` tuple."""
     if isinstance(P, tuple):
@@ -860,7 +867,18 @@ class LPVGridController:
         self.N0 = Vt.T * np.sqrt(sig)[None, :]
         # per-point data of the certificate (it depends on p, p_dot and the fixed R_k, S_k, gamma only):
         # transformed_lmi by (p, p_dot), M(p), N(p), S(p) B2(p) by p -- keyed on the exact bytes of p, p_dot
-        self._lmi_cache, self._mn_cache = {}, {}
+        self._lmi_cache, self._mn_cache, self._vertex_cache = {}, {}, {}
+
+    def _vertices(self, p):
+        """The rate vertices at ``p`` (:meth:`RateModel.derivative_vertices`), computed once per ``p`` (read-only)."""
+        p = np.asarray(p, float)
+        key = p.tobytes()
+        hit = self._vertex_cache.get(key)
+        if hit is None:
+            hit = self._ctx.problem.rates.derivative_vertices(p, self._ctx.depends)
+            hit.flags.writeable = False
+            self._vertex_cache[key] = hit
+        return hit
 
     def _rate(self, p, p_dot):
         """``p_dot`` as given, else the identity rate at ``p`` (zero for the other components)."""
@@ -925,9 +943,9 @@ class LPVGridController:
         ctx = self._ctx
         pt = ctx.point(p, projections=False)
         v = self._rate(p, p_dot) / ctx.sc.omega
-        R, S = np.tensordot(pt.phi, self.Rk, 1), np.tensordot(pt.psi, self.Sk, 1)
-        dR = np.tensordot(pt.dphi @ v, self.Rk, 1)
-        dS = np.tensordot(pt.dpsi @ v, self.Sk, 1)
+        R, S = _weighted(pt.phi, self.Rk), _weighted(pt.psi, self.Sk)
+        dR = _weighted(pt.dphi @ v, self.Rk)
+        dS = _weighted(pt.dpsi @ v, self.Sk)
         return pt, R, S, dR, dS
 
     def vertex_lmis(self, p):
@@ -936,7 +954,7 @@ class LPVGridController:
         ``Psi_v + Gam Theta^ Lam + (Gam Theta^ Lam)^T < 0`` at every ``v`` is the
         closed-loop bounded-real inequality with ``X_cl(p)`` along every admissible rate.
         """
-        vertices = self._ctx.problem.rates.derivative_vertices(np.asarray(p, float), self._ctx.depends)
+        vertices = self._vertices(p)
         psis = []
         for v in vertices:
             Psi, Gam, Lam, *_ = self.transformed_lmi(p, v)
@@ -961,9 +979,9 @@ class LPVGridController:
         pt = ctx.point(p, projections=False)
         d = pt.d
         v = self._rate(p, p_dot) / ctx.sc.omega
-        R, S = np.tensordot(pt.phi, self.Rk, 1), np.tensordot(pt.psi, self.Sk, 1)
-        dR = np.tensordot(pt.dphi @ v, self.Rk, 1)
-        dS = np.tensordot(pt.dpsi @ v, self.Sk, 1)
+        R, S = _weighted(pt.phi, self.Rk), _weighted(pt.psi, self.Sk)
+        dR = _weighted(pt.dphi @ v, self.Rk)
+        dS = _weighted(pt.dpsi @ v, self.Sk)
         n, m1, m2, p1, p2 = d["n"], d["m1"], d["m2"], d["p1"], d["p2"]
         A, B1, B2, C1, C2, D11, D12, D21 = (d[k] for k in ("A", "B1", "B2", "C1", "C2", "D11", "D12", "D21"))
         g = self.gamma
@@ -989,9 +1007,16 @@ class LPVGridController:
         Psi[i3:, i3:] = -g * np.eye(p1)
         Psi = _sym(Psi)
         if pt.gam_lam is None:                          # Gam, Lam depend on the plant at p only
-            I, Z = np.eye, np.zeros
-            pt.gam_lam = (np.block([[Z((n, n)), B2], [I(n), Z((n, m2))], [Z((m1, n)), Z((m1, m2))], [Z((p1, n)), D12]]),
-                          np.block([[I(n), Z((n, n)), Z((n, m1)), Z((n, p1))], [Z((p2, n)), C2, D21, Z((p2, p1))]]))
+            # Gam = [[0, B2], [I, 0], [0, 0], [0, D12]], Lam = [[I, 0, 0, 0], [0, C2, D21, 0]]
+            Gam = np.zeros((i3 + p1, n + m2))
+            Gam[:i1, n:] = B2
+            Gam[i1:i2, :n] = np.eye(n)
+            Gam[i3:, n:] = D12
+            Lam = np.zeros((n + p2, i3 + p1))
+            Lam[:n, :i1] = np.eye(n)
+            Lam[n:, i1:i2] = C2
+            Lam[n:, i2:i3] = D21
+            pt.gam_lam = (Gam, Lam)
         Gam, Lam = pt.gam_lam
         for X in (Psi, R, S, dR, dS):
             X.flags.writeable = False
@@ -1023,7 +1048,7 @@ class LPVGridController:
             pt, R, S, dR, dS = self._certificate_at(p, p_dot)
             return self._from_theta(self.theta_table.at(p), pt, R, S, dR, dS)
         Psi, Gam, Lam, pt, R, S, dR, dS = self.transformed_lmi(p, p_dot)
-        vertices = self._ctx.problem.rates.derivative_vertices(np.asarray(p, float), self._ctx.depends)
+        vertices = self._vertices(p)
         if p_dot is not None or len(vertices) == 1:
             Th, lmax = self._explicit(Psi, Gam, Lam)
             if Th is None or not lmax < 0:
@@ -1102,7 +1127,7 @@ class LPVGridController:
             G = Gam @ Th @ Lam
             return max(float(np.linalg.eigvalsh(_sym(Psi + G + G.T)).max()) for Psi in psis)
         Psi, Gam, Lam, pt, R, S, dR, dS = self.transformed_lmi(p, p_dot)
-        vertices = self._ctx.problem.rates.derivative_vertices(np.asarray(p, float), self._ctx.depends)
+        vertices = self._vertices(p)
         if p_dot is None and len(vertices) > 1:
             Th = self._theta_vertices(p, vertices)
             return max(self._lmi_at(Th, p, v) for v in vertices)
@@ -1127,7 +1152,7 @@ class LPVGridController:
         """
         p = np.asarray(p, float)
         vertices = ([np.asarray(p_dot, float)] if p_dot is not None else
-                    list(self._ctx.problem.rates.derivative_vertices(p, self._ctx.depends)))
+                    list(self._vertices(p)))
         worst, scaled, fixed = -np.inf, None, None
         for v in vertices:
             Psi, Gam, Lam, pt, R, S, dR, dS = self.transformed_lmi(p, v)
@@ -1267,7 +1292,7 @@ class ThetaTable:
         for a, v in zip(self.axes, np.asarray(p, float)):
             w = _hermite_weights(a, v)
             nz = np.flatnonzero(w)
-            out = np.tensordot(w[nz], out[nz], 1)
+            out = _weighted(w[nz], out[nz])
         return out
 
     @property
