@@ -82,3 +82,16 @@ def test_closed_loop_lmi_of_exact_controller_is_negative(bounds_result):
         v1 = K.closed_loop_lmi_max_eig_of(p, mats)
         v2 = K.closed_loop_lmi_max_eig_of(p, mats)
         assert v1 == v2 and v1 < 0
+
+
+def test_batched_closed_loop_lmi_equals_per_point(bounds_result):
+    """closed_loop_lmi_max_eigs_of (stacked eigvalsh) gives the per-point values bit for bit, in order."""
+    K = bounds_result.controller
+    rng = np.random.default_rng(3)
+    pts = BOX2.denormalize(BOX2.sample_normalized(12, rng))
+    mats = [K.matrices(p, p_dot=[0.0, 0.0]) for p in pts]
+    mats[5] = tuple(2.0 * m for m in mats[5])                        # a different controller at one point
+    per_point = np.array([fresh(bounds_result).closed_loop_lmi_max_eig_of(p, m) for p, m in zip(pts, mats)])
+    batched = K.closed_loop_lmi_max_eigs_of(pts, mats, chunk=5)      # three chunks
+    assert batched.shape == (12,) and np.array_equal(batched, per_point)
+    assert len(set(per_point.tolist())) == 12                         # distinct values: the order is checked

@@ -226,7 +226,7 @@ def design(config: dict, design_id: str = "rtac_lpv") -> RTACLPVDesign:
     t_tab = time.perf_counter() - t0 - t_syn
     hpts = check_points(pb.box, (), int(tab["holdout_random"]), int(tab["holdout_seed"]))
     hcert = check_certificate(result, hpts)
-    hlmi = np.array([result.controller.closed_loop_lmi_max_eig_of(p, controller.matrices(p)) for p in hpts])
+    hlmi = result.controller.closed_loop_lmi_max_eigs_of(hpts, [controller.matrices(p) for p in hpts])
     holdout = dict(points=len(hpts), certificate_ok=hcert.ok, certificate_worst_eig=hcert.worst,
                    controller_lmi_ok=bool(np.all(hlmi < 0)), controller_lmi_worst_eig=float(hlmi.max()))
     fpts = check_points(pb.box, chk["frozen_grid"], int(chk["frozen_random"]), int(chk["seed"]) + 1)
@@ -401,7 +401,7 @@ def simulate(config: dict, controller, run: str, design_id: str = "rtac_lpv", ce
     if certificate is not None:
         stride = int(spec["simulation"]["lmi_stride"])
         idx = [i for i in range(0, result.t.size, stride) if result.admissible[i]]
-        vals = [certificate.closed_loop_lmi_max_eig_of(p[:, i], controller.matrices(p[:, i])) for i in idx]
-        metrics["trajectory_lmi_worst"] = float(max(vals)) if vals else None
+        vals = certificate.closed_loop_lmi_max_eigs_of(p[:, idx].T, [controller.matrices(p[:, i]) for i in idx])
+        metrics["trajectory_lmi_worst"] = float(vals.max()) if len(vals) else None
         metrics["trajectory_lmi_points"] = len(vals)
     return result, metrics

@@ -1150,10 +1150,37 @@ class LPVGridController:
         and checked at ``p_dot``, or, without it, at every rate vertex of the rate
         model (the identity rate where there is one).  Requires ``D22 = 0``.
         """
+        worst = -np.inf
+        for L in self._closed_loop_lmis_of(p, matrices, p_dot):
+            worst = max(worst, float(np.linalg.eigvalsh(L).max()))
+        return worst
+
+    def closed_loop_lmi_max_eigs_of(self, points, matrices, chunk: int = 2000) -> np.ndarray:
+        """:meth:`closed_loop_lmi_max_eig_of` at each of ``points`` with ``matrices[i]`` the controller at ``points[i]``.
+
+        The symmetric LMI matrices are stacked (``chunk`` points at a time, bounded memory)
+        and their eigenvalues computed by one ``np.linalg.eigvalsh`` per stack.
+        """
+        out = np.empty(len(points))
+        for j in range(0, len(points), chunk):
+            lmis = [self._closed_loop_lmis_of(p, m) for p, m in zip(points[j:j + chunk], matrices[j:j + chunk])]
+            groups = {}
+            for i, Ls in enumerate(lmis):
+                for L in Ls:
+                    groups.setdefault(L.shape, []).append((i, L))
+            worst = np.full(len(lmis), -np.inf)
+            for items in groups.values():
+                top = np.linalg.eigvalsh(np.stack([L for _, L in items]))[:, -1]
+                np.maximum.at(worst, [i for i, _ in items], top)
+            out[j:j + len(lmis)] = worst
+        return out
+
+    def _closed_loop_lmis_of(self, p, matrices, p_dot=None) -> list:
+        """The symmetric closed-loop LMI matrices of :meth:`closed_loop_lmi_max_eig_of` (one per rate vertex)."""
         p = np.asarray(p, float)
         vertices = ([np.asarray(p_dot, float)] if p_dot is not None else
                     list(self._vertices(p)))
-        worst, scaled, fixed = -np.inf, None, None
+        lmis, scaled, fixed = [], None, None
         for v in vertices:
             Psi, Gam, Lam, pt, R, S, dR, dS = self.transformed_lmi(p, v)
             d, sc = pt.d, self._ctx.sc
@@ -1178,8 +1205,8 @@ class LPVGridController:
                 fixed = Ah0
             Th[:nk, :nk] = fixed - self._shift(R, S, dR, dS)
             G = Gam @ Th @ Lam
-            worst = max(worst, float(np.linalg.eigvalsh(_sym(Psi + G + G.T)).max()))
-        return worst
+            lmis.append(_sym(Psi + G + G.T))
+        return lmis
 
     def _shift(self, R, S, dR, dS):
         """``S R_dot + N M_dot^T`` (:meth:`_MN`) for the fixed factor ``N`` or ``M``."""
@@ -1671,7 +1698,7 @@ def refine_controller_table(controller: "LPVGridController", interpolant: Callab
                                    for j in range(4)))
 
     def lmi(table, where):
-        return np.array([controller.closed_loop_lmi_max_eig_of(p, table.matrices(p)) for p in where])
+        return controller.closed_loop_lmi_max_eigs_of(where, [table.matrices(p) for p in where])
 
     axes = [np.linspace(lo, hi, int(n)) for lo, hi, n in zip(box.lower, box.upper, sizes)]
     table = build(axes)
