@@ -65,7 +65,7 @@ def test_closed_loop_lmi_of_is_the_max_over_vertices_and_repeatable(bounds_resul
     pts = np.array([[0.3, -0.4], [-0.8, 0.9], [1.0, 0.0]])
     for p in pts:
         mats = K.matrices(p, p_dot=[0.0, 0.0])
-        vertices = toy_problem(RateModel(bounds=(1.0, np.inf))).rates.derivative_vertices(p, K._ctx.depends)
+        vertices = toy_problem(RateModel(bounds=(1.0, np.inf))).rates.derivative_vertices(p, (0,))   # R(p1), S const
         assert len(vertices) == 2
         single = [fresh(bounds_result).closed_loop_lmi_max_eig_of(p, mats, p_dot=v) for v in vertices]
         both = K.closed_loop_lmi_max_eig_of(p, mats)
@@ -95,3 +95,20 @@ def test_batched_closed_loop_lmi_equals_per_point(bounds_result):
     batched = K.closed_loop_lmi_max_eigs_of(pts, mats, chunk=5)      # three chunks
     assert batched.shape == (12,) and np.array_equal(batched, per_point)
     assert len(set(per_point.tolist())) == 12                         # distinct values: the order is checked
+
+
+def test_null_space_cache_is_keyed_on_the_exact_matrix():
+    """The private helper behind the per-point projections (the brief asks for a test of the cache itself)."""
+    from lmicontrol.lmi import null_space
+    from lmicontrol.synthesis.lpv_grid import _kernel
+    cache = {}
+    M = np.array([[1.0, 2.0, 0.0], [0.0, 1.0, 1.0]])
+    a = _kernel(M, cache)
+    assert np.array_equal(a, null_space(M)) and a.shape == (3, 1)
+    assert _kernel(M.copy(), cache) is a and len(cache) == 1             # same bytes: the same array
+    M2 = M.copy()
+    M2[0, 2] = 1e-300                                                     # one entry changed: another entry
+    assert _kernel(M2, cache) is not a and len(cache) == 2
+    assert _kernel(M.T.copy(), cache).shape == (2, 0) and len(cache) == 3  # same bytes set, other shape
+    assert not a.flags.writeable
+    assert _kernel(M) is not a                                            # no cache: computed

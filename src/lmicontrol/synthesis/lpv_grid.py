@@ -537,6 +537,20 @@ class _Scaling:
         return out
 
 
+def _kernel(M, cache=None):
+    """:func:`~lmicontrol.lmi.null_space` of ``M``, kept in ``cache`` (a dict) by the shape and exact bytes of
+    ``M`` (the same matrix gives the same, read-only, array); no cache: computed."""
+    if cache is None:
+        return null_space(M)
+    M = np.ascontiguousarray(M, float)
+    key = (M.shape, M.tobytes())
+    hit = cache.get(key)
+    if hit is None:
+        hit = cache[key] = null_space(M)
+        hit.flags.writeable = False
+    return hit
+
+
 class _Point:
     """LMI data of one frozen point ``p`` (scaled plant, projections, basis values)."""
 
@@ -552,15 +566,19 @@ class _Point:
         # rates in scaled time: d/dtau = (1/omega) d/dt
         self.rates = rates.derivative_vertices(self.p, depends) / sc.omega
 
-    def set_plant(self, P, nmeas, ncon, projections=True):
-        """Scaled plant blocks at ``p``; with ``projections`` also the data of the R- and S-LMIs."""
+    def set_plant(self, P, nmeas, ncon, projections=True, kernels=None):
+        """Scaled plant blocks at ``p``; with ``projections`` also the data of the R- and S-LMIs.
+
+        ``kernels``: a dict shared between points in which the null spaces are kept by the exact
+        matrix (:func:`_kernel`; e.g. ``[C2 D21]`` when the measurement does not depend on ``p``).
+        """
         d = self.sc.apply(_partition(P, nmeas, ncon))
         self.d = d
         if not projections:
             return self
         n, m1, p1 = d["n"], d["m1"], d["p1"]
-        NR = null_space(np.hstack([d["B2"].T, d["D12"].T]))     # (n + p1) x r1
-        NS = null_space(np.hstack([d["C2"], d["D21"]]))         # (n + m1) x r2
+        NR = _kernel(np.hstack([d["B2"].T, d["D12"].T]), kernels)     # (n + p1) x r1
+        NS = _kernel(np.hstack([d["C2"], d["D21"]]), kernels)         # (n + m1) x r2
         r1, r2 = NR.shape[1], NS.shape[1]
         # L_R = c0r + g cgr + a R q^T + q R a^T - a R_dot a^T with [N_R 0; 0 I] applied to
         # [[A R + R A^T - R_dot, R C1^T, B1], [C1 R, -g I, D11], [B1^T, D11^T, -g I]]
@@ -765,6 +783,7 @@ class _Context:
         self.sc = _Scaling(pp0, opt.frequency_scale, opt.state_scaling)
         self.depends = sorted(set(problem.R_basis.depends_on) | set(problem.S_basis.depends_on))
         self._points = {}
+        self._kernels = {}              # null spaces by exact matrix (_kernel)
 
     def point(self, p, projections=True):
         """The :class:`_Point` at ``p``, computed once per ``p`` (it depends on ``p`` only, not on the
@@ -774,7 +793,7 @@ class _Context:
         if pt is None:
             pb = self.problem
             pt = _Point(p, self.sc, pb.box, pb.R_basis, pb.S_basis, pb.rates, self.depends)
-            pt = pt.set_plant(pb.plant(pt.p), pb.nmeas, pb.ncon, projections)
+            pt = pt.set_plant(pb.plant(pt.p), pb.nmeas, pb.ncon, projections, self._kernels)
             self._points[(key, projections)] = pt
         return pt
 
