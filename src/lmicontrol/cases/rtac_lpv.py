@@ -31,7 +31,7 @@ import numpy as np
 from ..analysis.responses import settling_time
 from ..controllers import Gridded, box_metadata
 from ..errors import ConfigError, LmiControlError, VerificationError
-from ..lft import close_constant_feedback
+from ..lft import ConstantFeedbackPartition
 from .rtac import impulse_initial_state, lft_plant, model as rtac_model
 from ..simulation import ScheduledController, simulate_closed_loop
 from ..synthesis.lpv_grid import (ControllerOptions, LPVGridOptions, LPVGridProblem, LPVGridResult, PolynomialBasis,
@@ -117,10 +117,11 @@ def problem(config: dict, design_id: str = "rtac_lpv", rate_model: str | None = 
     r = lft.r
     keep_in, keep_out = list(range(r, B.shape[1])), list(range(r, C.shape[0]))
     loop = list(range(r))
+    partition = ConstantFeedbackPartition(A, B, C, D, loop, loop, keep_in, keep_out)    # built once
 
     def frozen(p):
-        """Frozen generalized plant ``F_u(P, Theta(p))`` as ``(A, B, C, D)`` (exact, matrix level)."""
-        return close_constant_feedback(A, B, C, D, loop, loop, lft.theta(p), keep_in, keep_out)
+        """Frozen generalized plant ``F_u(P, Theta(p))`` as ``(A, B, C, D)`` (exact, matrix level, (4.3.1))."""
+        return partition.close(lft.theta(p))
 
     return LPVGridProblem(plant=frozen, box=box, nmeas=plant.nmeas, ncon=plant.ncon,
                           R_basis=R_basis, S_basis=S_basis, rates=rates)
@@ -225,7 +226,7 @@ def design(config: dict, design_id: str = "rtac_lpv") -> RTACLPVDesign:
     t_tab = time.perf_counter() - t0 - t_syn
     hpts = check_points(pb.box, (), int(tab["holdout_random"]), int(tab["holdout_seed"]))
     hcert = check_certificate(result, hpts)
-    hlmi = np.array([result.controller.closed_loop_lmi_max_eig_of(p, controller.matrices(p)) for p in hpts])
+    hlmi = result.controller.closed_loop_lmi_max_eigs_of(hpts, [controller.matrices(p) for p in hpts])
     holdout = dict(points=len(hpts), certificate_ok=hcert.ok, certificate_worst_eig=hcert.worst,
                    controller_lmi_ok=bool(np.all(hlmi < 0)), controller_lmi_worst_eig=float(hlmi.max()))
     fpts = check_points(pb.box, chk["frozen_grid"], int(chk["frozen_random"]), int(chk["seed"]) + 1)
@@ -400,7 +401,7 @@ def simulate(config: dict, controller, run: str, design_id: str = "rtac_lpv", ce
     if certificate is not None:
         stride = int(spec["simulation"]["lmi_stride"])
         idx = [i for i in range(0, result.t.size, stride) if result.admissible[i]]
-        vals = [certificate.closed_loop_lmi_max_eig_of(p[:, i], controller.matrices(p[:, i])) for i in idx]
-        metrics["trajectory_lmi_worst"] = float(max(vals)) if vals else None
+        vals = certificate.closed_loop_lmi_max_eigs_of(p[:, idx].T, [controller.matrices(p[:, i]) for i in idx])
+        metrics["trajectory_lmi_worst"] = float(vals.max()) if len(vals) else None
         metrics["trajectory_lmi_points"] = len(vals)
     return result, metrics

@@ -479,6 +479,13 @@ def _sym(M):
     return 0.5 * (M + np.swapaxes(M, -1, -2))
 
 
+def _weighted(w, X):
+    """``sum_k w_k X[k]``: ``np.tensordot(w, X, 1)`` for a vector ``w`` without its argument handling
+    (the same reshape and ``np.dot`` call, hence the same bits)."""
+    k = X.shape[0]
+    return np.dot(np.asarray(w).reshape(1, k), X.reshape(k, -1)).reshape(X.shape[1:])
+
+
 def _partition(P, nmeas, ncon):
     """:func:`~lmicontrol.analysis.verify.partition_plant` for a StateSpace or an ``(A, B, C, D)`` tuple."""
     if isinstance(P, tuple):
@@ -530,6 +537,20 @@ class _Scaling:
         return out
 
 
+def _kernel(M, cache=None):
+    """:func:`~lmicontrol.lmi.null_space` of ``M``, kept in ``cache`` (a dict) by the shape and exact bytes of
+    ``M`` (the same matrix gives the same, read-only, array); no cache: computed."""
+    if cache is None:
+        return null_space(M)
+    M = np.ascontiguousarray(M, float)
+    key = (M.shape, M.tobytes())
+    hit = cache.get(key)
+    if hit is None:
+        hit = cache[key] = null_space(M)
+        hit.flags.writeable = False
+    return hit
+
+
 class _Point:
     """LMI data of one frozen point ``p`` (scaled plant, projections, basis values)."""
 
@@ -545,15 +566,19 @@ class _Point:
         # rates in scaled time: d/dtau = (1/omega) d/dt
         self.rates = rates.derivative_vertices(self.p, depends) / sc.omega
 
-    def set_plant(self, P, nmeas, ncon, projections=True):
-        """Scaled plant blocks at ``p``; with ``projections`` also the data of the R- and S-LMIs."""
+    def set_plant(self, P, nmeas, ncon, projections=True, kernels=None):
+        """Scaled plant blocks at ``p``; with ``projections`` also the data of the R- and S-LMIs.
+
+        ``kernels``: a dict shared between points in which the null spaces are kept by the exact
+        matrix (:func:`_kernel`; e.g. ``[C2 D21]`` when the measurement does not depend on ``p``).
+        """
         d = self.sc.apply(_partition(P, nmeas, ncon))
         self.d = d
         if not projections:
             return self
         n, m1, p1 = d["n"], d["m1"], d["p1"]
-        NR = null_space(np.hstack([d["B2"].T, d["D12"].T]))     # (n + p1) x r1
-        NS = null_space(np.hstack([d["C2"], d["D21"]]))         # (n + m1) x r2
+        NR = _kernel(np.hstack([d["B2"].T, d["D12"].T]), kernels)     # (n + p1) x r1
+        NS = _kernel(np.hstack([d["C2"], d["D21"]]), kernels)         # (n + m1) x r2
         r1, r2 = NR.shape[1], NS.shape[1]
         # L_R = c0r + g cgr + a R q^T + q R a^T - a R_dot a^T with [N_R 0; 0 I] applied to
         # [[A R + R A^T - R_dot, R C1^T, B1], [C1 R, -g I, D11], [B1^T, D11^T, -g I]]
@@ -758,6 +783,7 @@ class _Context:
         self.sc = _Scaling(pp0, opt.frequency_scale, opt.state_scaling)
         self.depends = sorted(set(problem.R_basis.depends_on) | set(problem.S_basis.depends_on))
         self._points = {}
+        self._kernels = {}              # null spaces by exact matrix (_kernel)
 
     def point(self, p, projections=True):
         """The :class:`_Point` at ``p``, computed once per ``p`` (it depends on ``p`` only, not on the
@@ -767,7 +793,7 @@ class _Context:
         if pt is None:
             pb = self.problem
             pt = _Point(p, self.sc, pb.box, pb.R_basis, pb.S_basis, pb.rates, self.depends)
-            pt = pt.set_plant(pb.plant(pt.p), pb.nmeas, pb.ncon, projections)
+            pt = pt.set_plant(pb.plant(pt.p), pb.nmeas, pb.ncon, projections, self._kernels)
             self._points[(key, projections)] = pt
         return pt
 
@@ -858,6 +884,20 @@ class LPVGridController:
         self.fixed = "M" if (self.R_constant and not self.S_constant) else "N"
         self.M0 = U * np.sqrt(sig)[None, :]
         self.N0 = Vt.T * np.sqrt(sig)[None, :]
+        # per-point data of the certificate (it depends on p, p_dot and the fixed R_k, S_k, gamma only):
+        # transformed_lmi by (p, p_dot), M(p), N(p), S(p) B2(p) by p -- keyed on the exact bytes of p, p_dot
+        self._lmi_cache, self._mn_cache, self._vertex_cache = {}, {}, {}
+
+    def _vertices(self, p):
+        """The rate vertices at ``p`` (:meth:`RateModel.derivative_vertices`), computed once per ``p`` (read-only)."""
+        p = np.asarray(p, float)
+        key = p.tobytes()
+        hit = self._vertex_cache.get(key)
+        if hit is None:
+            hit = self._ctx.problem.rates.derivative_vertices(p, self._ctx.depends)
+            hit.flags.writeable = False
+            self._vertex_cache[key] = hit
+        return hit
 
     def _rate(self, p, p_dot):
         """``p_dot`` as given, else the identity rate at ``p`` (zero for the other components)."""
@@ -922,9 +962,9 @@ class LPVGridController:
         ctx = self._ctx
         pt = ctx.point(p, projections=False)
         v = self._rate(p, p_dot) / ctx.sc.omega
-        R, S = np.tensordot(pt.phi, self.Rk, 1), np.tensordot(pt.psi, self.Sk, 1)
-        dR = np.tensordot(pt.dphi @ v, self.Rk, 1)
-        dS = np.tensordot(pt.dpsi @ v, self.Sk, 1)
+        R, S = _weighted(pt.phi, self.Rk), _weighted(pt.psi, self.Sk)
+        dR = _weighted(pt.dphi @ v, self.Rk)
+        dS = _weighted(pt.dpsi @ v, self.Sk)
         return pt, R, S, dR, dS
 
     def vertex_lmis(self, p):
@@ -933,7 +973,7 @@ class LPVGridController:
         ``Psi_v + Gam Theta^ Lam + (Gam Theta^ Lam)^T < 0`` at every ``v`` is the
         closed-loop bounded-real inequality with ``X_cl(p)`` along every admissible rate.
         """
-        vertices = self._ctx.problem.rates.derivative_vertices(np.asarray(p, float), self._ctx.depends)
+        vertices = self._vertices(p)
         psis = []
         for v in vertices:
             Psi, Gam, Lam, *_ = self.transformed_lmi(p, v)
@@ -941,14 +981,26 @@ class LPVGridController:
         return psis, Gam, Lam
 
     def transformed_lmi(self, p, p_dot=None):
-        """``(Psi, Gam, Lam, pt, R, S, R_dot, S_dot)``: the congruence-form closed-loop LMI at ``p`` (scaled)."""
+        """``(Psi, Gam, Lam, pt, R, S, R_dot, S_dot)``: the congruence-form closed-loop LMI at ``p`` (scaled).
+
+        Computed once per ``(p, p_dot)`` (cached on their exact bytes; the arrays are read-only).
+        """
+        p = np.asarray(p, float)
+        key = (p.tobytes(), None if p_dot is None else np.asarray(p_dot, float).tobytes())
+        hit = self._lmi_cache.get(key)
+        if hit is None:
+            hit = self._lmi_cache[key] = self._transformed_lmi(p, p_dot)
+        return hit
+
+    def _transformed_lmi(self, p, p_dot):
+        """:meth:`transformed_lmi` computed (not cached): (Apkarian & Adams 1998, (3.13)) in congruence form."""
         ctx = self._ctx
         pt = ctx.point(p, projections=False)
         d = pt.d
         v = self._rate(p, p_dot) / ctx.sc.omega
-        R, S = np.tensordot(pt.phi, self.Rk, 1), np.tensordot(pt.psi, self.Sk, 1)
-        dR = np.tensordot(pt.dphi @ v, self.Rk, 1)
-        dS = np.tensordot(pt.dpsi @ v, self.Sk, 1)
+        R, S = _weighted(pt.phi, self.Rk), _weighted(pt.psi, self.Sk)
+        dR = _weighted(pt.dphi @ v, self.Rk)
+        dS = _weighted(pt.dpsi @ v, self.Sk)
         n, m1, m2, p1, p2 = d["n"], d["m1"], d["m2"], d["p1"], d["p2"]
         A, B1, B2, C1, C2, D11, D12, D21 = (d[k] for k in ("A", "B1", "B2", "C1", "C2", "D11", "D12", "D21"))
         g = self.gamma
@@ -974,10 +1026,19 @@ class LPVGridController:
         Psi[i3:, i3:] = -g * np.eye(p1)
         Psi = _sym(Psi)
         if pt.gam_lam is None:                          # Gam, Lam depend on the plant at p only
-            I, Z = np.eye, np.zeros
-            pt.gam_lam = (np.block([[Z((n, n)), B2], [I(n), Z((n, m2))], [Z((m1, n)), Z((m1, m2))], [Z((p1, n)), D12]]),
-                          np.block([[I(n), Z((n, n)), Z((n, m1)), Z((n, p1))], [Z((p2, n)), C2, D21, Z((p2, p1))]]))
+            # Gam = [[0, B2], [I, 0], [0, 0], [0, D12]], Lam = [[I, 0, 0, 0], [0, C2, D21, 0]]
+            Gam = np.zeros((i3 + p1, n + m2))
+            Gam[:i1, n:] = B2
+            Gam[i1:i2, :n] = np.eye(n)
+            Gam[i3:, n:] = D12
+            Lam = np.zeros((n + p2, i3 + p1))
+            Lam[:n, :i1] = np.eye(n)
+            Lam[n:, i1:i2] = C2
+            Lam[n:, i2:i3] = D21
+            pt.gam_lam = (Gam, Lam)
         Gam, Lam = pt.gam_lam
+        for X in (Psi, R, S, dR, dS):
+            X.flags.writeable = False
         return Psi, Gam, Lam, pt, R, S, dR, dS
 
     def _MN(self, R, S, dR, dS):
@@ -1006,7 +1067,7 @@ class LPVGridController:
             pt, R, S, dR, dS = self._certificate_at(p, p_dot)
             return self._from_theta(self.theta_table.at(p), pt, R, S, dR, dS)
         Psi, Gam, Lam, pt, R, S, dR, dS = self.transformed_lmi(p, p_dot)
-        vertices = self._ctx.problem.rates.derivative_vertices(np.asarray(p, float), self._ctx.depends)
+        vertices = self._vertices(p)
         if p_dot is not None or len(vertices) == 1:
             Th, lmax = self._explicit(Psi, Gam, Lam)
             if Th is None or not lmax < 0:
@@ -1085,7 +1146,7 @@ class LPVGridController:
             G = Gam @ Th @ Lam
             return max(float(np.linalg.eigvalsh(_sym(Psi + G + G.T)).max()) for Psi in psis)
         Psi, Gam, Lam, pt, R, S, dR, dS = self.transformed_lmi(p, p_dot)
-        vertices = self._ctx.problem.rates.derivative_vertices(np.asarray(p, float), self._ctx.depends)
+        vertices = self._vertices(p)
         if p_dot is None and len(vertices) > 1:
             Th = self._theta_vertices(p, vertices)
             return max(self._lmi_at(Th, p, v) for v in vertices)
@@ -1108,25 +1169,77 @@ class LPVGridController:
         and checked at ``p_dot``, or, without it, at every rate vertex of the rate
         model (the identity rate where there is one).  Requires ``D22 = 0``.
         """
-        vertices = ([np.asarray(p_dot, float)] if p_dot is not None else
-                    list(self._ctx.problem.rates.derivative_vertices(np.asarray(p, float), self._ctx.depends)))
         worst = -np.inf
+        for L in self._closed_loop_lmis_of(p, matrices, p_dot):
+            worst = max(worst, float(np.linalg.eigvalsh(L).max()))
+        return worst
+
+    def closed_loop_lmi_max_eigs_of(self, points, matrices, chunk: int = 2000) -> np.ndarray:
+        """:meth:`closed_loop_lmi_max_eig_of` at each of ``points`` with ``matrices[i]`` the controller at ``points[i]``.
+
+        The symmetric LMI matrices are stacked (``chunk`` points at a time, bounded memory)
+        and their eigenvalues computed by one ``np.linalg.eigvalsh`` per stack.
+        """
+        out = np.empty(len(points))
+        for j in range(0, len(points), chunk):
+            lmis = [self._closed_loop_lmis_of(p, m) for p, m in zip(points[j:j + chunk], matrices[j:j + chunk])]
+            groups = {}
+            for i, Ls in enumerate(lmis):
+                for L in Ls:
+                    groups.setdefault(L.shape, []).append((i, L))
+            worst = np.full(len(lmis), -np.inf)
+            for items in groups.values():
+                top = np.linalg.eigvalsh(np.stack([L for _, L in items]))[:, -1]
+                np.maximum.at(worst, [i for i, _ in items], top)
+            out[j:j + len(lmis)] = worst
+        return out
+
+    def _closed_loop_lmis_of(self, p, matrices, p_dot=None) -> list:
+        """The symmetric closed-loop LMI matrices of :meth:`closed_loop_lmi_max_eig_of` (one per rate vertex)."""
+        p = np.asarray(p, float)
+        vertices = ([np.asarray(p_dot, float)] if p_dot is not None else
+                    list(self._vertices(p)))
+        lmis, scaled, fixed = [], None, None
         for v in vertices:
             Psi, Gam, Lam, pt, R, S, dR, dS = self.transformed_lmi(p, v)
             d, sc = pt.d, self._ctx.sc
             if np.any(d["D22"] != 0):
                 raise ConfigError("closed_loop_lmi_max_eig_of: the plant has D22 != 0 (not supported)")
-            AK, BK, CK, DK = (np.asarray(M, float) for M in matrices)
-            w = sc.omega
-            AK, BK, CK = AK / w, BK / np.sqrt(w), CK / np.sqrt(w)
-            BK, CK, DK = BK / sc.sy[None, :], CK / sc.su[:, None], DK / sc.su[:, None] / sc.sy[None, :]
-            M, N, shift = self._MN(R, S, dR, dS)
-            A, B2, C2 = d["A"], d["B2"], d["C2"]
-            Ah = N @ AK @ M.T + N @ BK @ C2 @ R + S @ B2 @ CK @ M.T + S @ (A + B2 @ DK @ C2) @ R - shift
-            Th = np.block([[Ah, N @ BK + S @ B2 @ DK], [CK @ M.T + DK @ C2 @ R, DK]])
+            if scaled is None:                          # the controller in scaled units (the same at every vertex)
+                AK, BK, CK, DK = (np.asarray(M, float) for M in matrices)
+                w = sc.omega
+                AK, BK, CK = AK / w, BK / np.sqrt(w), CK / np.sqrt(w)
+                BK, CK, DK = BK / sc.sy[None, :], CK / sc.su[:, None], DK / sc.su[:, None] / sc.sy[None, :]
+                scaled = AK, BK, CK, DK
+            M, N, SB2 = self._mn_at(p, R, S)
+            if fixed is None:
+                # R, S, M, N do not depend on the rate: only the shift of A^ does
+                A, B2, C2 = d["A"], d["B2"], d["C2"]
+                Ah0 = N @ AK @ M.T + N @ BK @ C2 @ R + SB2 @ CK @ M.T + S @ (A + B2 @ DK @ C2) @ R
+                nk, ny = Ah0.shape[0], DK.shape[1]
+                Th = np.empty((nk + DK.shape[0], nk + ny))
+                Th[:nk, nk:] = N @ BK + SB2 @ DK
+                Th[nk:, :nk] = CK @ M.T + DK @ C2 @ R
+                Th[nk:, nk:] = DK
+                fixed = Ah0
+            Th[:nk, :nk] = fixed - self._shift(R, S, dR, dS)
             G = Gam @ Th @ Lam
-            worst = max(worst, float(np.linalg.eigvalsh(_sym(Psi + G + G.T)).max()))
-        return worst
+            lmis.append(_sym(Psi + G + G.T))
+        return lmis
+
+    def _shift(self, R, S, dR, dS):
+        """``S R_dot + N M_dot^T`` (:meth:`_MN`) for the fixed factor ``N`` or ``M``."""
+        return -dS @ R if self.fixed == "N" else S @ dR
+
+    def _mn_at(self, p, R, S):
+        """``(M, N, S B2)`` at ``p`` (:meth:`_MN`; ``R = R(p)``, ``S = S(p)``), computed once per ``p``."""
+        key = p.tobytes()
+        hit = self._mn_cache.get(key)
+        if hit is None:
+            n = R.shape[0]
+            M, N, _ = self._MN(R, S, np.zeros((n, n)), np.zeros((n, n)))
+            hit = self._mn_cache[key] = (M, N, S @ self._ctx.point(p, projections=False).d["B2"])
+        return hit
 
     def _lmi_at(self, Th, p, v):
         Psi, Gam, Lam, *_ = self.transformed_lmi(p, v)
@@ -1225,7 +1338,7 @@ class ThetaTable:
         for a, v in zip(self.axes, np.asarray(p, float)):
             w = _hermite_weights(a, v)
             nz = np.flatnonzero(w)
-            out = np.tensordot(w[nz], out[nz], 1)
+            out = _weighted(w[nz], out[nz])
         return out
 
     @property
@@ -1604,7 +1717,7 @@ def refine_controller_table(controller: "LPVGridController", interpolant: Callab
                                    for j in range(4)))
 
     def lmi(table, where):
-        return np.array([controller.closed_loop_lmi_max_eig_of(p, table.matrices(p)) for p in where])
+        return controller.closed_loop_lmi_max_eigs_of(where, [table.matrices(p) for p in where])
 
     axes = [np.linspace(lo, hi, int(n)) for lo, hi, n in zip(box.lower, box.upper, sizes)]
     table = build(axes)
