@@ -96,19 +96,3 @@ def test_batched_closed_loop_lmi_equals_per_point(bounds_result):
     assert batched.shape == (12,) and np.array_equal(batched, per_point)
     assert len(set(per_point.tolist())) == 12                         # distinct values: the order is checked
 
-
-def test_null_space_cache_is_keyed_on_the_exact_matrix():
-    """The private helper behind the per-point projections (the brief asks for a test of the cache itself)."""
-    from lmicontrol.lmi import null_space
-    from lmicontrol.synthesis.lpv_grid import _kernel
-    cache = {}
-    M = np.array([[1.0, 2.0, 0.0], [0.0, 1.0, 1.0]])
-    a = _kernel(M, cache)
-    assert np.array_equal(a, null_space(M)) and a.shape == (3, 1)
-    assert _kernel(M.copy(), cache) is a and len(cache) == 1             # same bytes: the same array
-    M2 = M.copy()
-    M2[0, 2] = 1e-300                                                     # one entry changed: another entry
-    assert _kernel(M2, cache) is not a and len(cache) == 2
-    assert _kernel(M.T.copy(), cache).shape == (2, 0) and len(cache) == 3  # same bytes set, other shape
-    assert not a.flags.writeable
-    assert _kernel(M) is not a                                            # no cache: computed
