@@ -6,14 +6,14 @@
 # The default workflow profile (profiles/default: rerun-incomplete, ...) still applies.  Set your
 # account and partition below (or on the command line: --default-resources slurm_account=...).
 # The resources are measured (benchmarks/README.md, "Pipeline"): every job of the pipeline needs one
-# core and at most ~230 MB; the largest CPU times are the polytopic synthesis (17-50 s) and the
-# nonlinear simulations (8-25 s).  They are set with generous margins, since a job killed at its
+# core and at most ~420 MB (the polytopic synthesis 0.9 GB); the largest CPU times are the polytopic
+# synthesis (51-58 s) and the mu designs and analyses (13-43 s).  They are set with generous margins, since a job killed at its
 # limit costs a resubmission.
 executor: slurm
 jobs: 50
 latency-wait: 60
 # Python start-up and the parse of the Snakefile take a few seconds per job: submit the many short
-# jobs (diagrams, plots, the 43 points of the gamma sweep) without waiting for each.
+# jobs (diagrams, plots, the chunks of the gamma sweep) without waiting for each.
 max-jobs-per-second: 10
 default-resources:
   # slurm_account: "my_account"
