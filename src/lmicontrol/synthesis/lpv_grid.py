@@ -1042,17 +1042,22 @@ class LPVGridController:
         return Psi, Gam, Lam, pt, R, S, dR, dS
 
     def _MN(self, R, S, dR, dS):
-        n = R.shape[0]
-        IRS = np.eye(n) - R @ S
+        """``(M, N, S R_dot + N M_dot^T)`` at ``R, S`` and their rates (:meth:`_factors`, :meth:`_shift`)."""
+        M, N = self._factors(R, S)
+        return M, N, self._shift(R, S, dR, dS)
+
+    def _factors(self, R, S):
+        """``M, N`` with ``M N^T = I - R S``, the ``fixed`` one of them the constant ``M0`` or ``N0``."""
+        IRS = np.eye(R.shape[0]) - R @ S
         if self.fixed == "N":
             N = self.N0
-            M = np.linalg.solve(N, IRS.T).T          # M N^T = I - R S
-            shift = -dS @ R                          # S R_dot + N M_dot^T with N constant
-        else:
-            M = self.M0
-            N = np.linalg.solve(M, IRS).T
-            shift = S @ dR                           # M constant
-        return M, N, shift
+            return np.linalg.solve(N, IRS.T).T, N
+        M = self.M0
+        return M, np.linalg.solve(M, IRS).T
+
+    def _shift(self, R, S, dR, dS):
+        """``S R_dot + N M_dot^T`` for the constant factor: ``-S_dot R`` with ``N`` constant, ``S R_dot`` with ``M``."""
+        return -dS @ R if self.fixed == "N" else S @ dR
 
     def matrices(self, p, p_dot=None):
         """``(A_K, B_K, C_K, D_K)`` at ``p`` (physical units; ``p_dot`` only for rate bounds with both R, S varying).
@@ -1199,20 +1204,20 @@ class LPVGridController:
         p = np.asarray(p, float)
         vertices = ([np.asarray(p_dot, float)] if p_dot is not None else
                     list(self._vertices(p)))
-        lmis, scaled, fixed = [], None, None
+        # the controller in scaled units
+        sc = self._ctx.sc
+        AK, BK, CK, DK = (np.asarray(M, float) for M in matrices)
+        w = sc.omega
+        AK, BK, CK = AK / w, BK / np.sqrt(w), CK / np.sqrt(w)
+        BK, CK, DK = BK / sc.sy[None, :], CK / sc.su[:, None], DK / sc.su[:, None] / sc.sy[None, :]
+        lmis, Ah0 = [], None
         for v in vertices:
             Psi, Gam, Lam, pt, R, S, dR, dS = self.transformed_lmi(p, v)
-            d, sc = pt.d, self._ctx.sc
+            d = pt.d
             if np.any(d["D22"] != 0):
                 raise ConfigError("closed_loop_lmi_max_eig_of: the plant has D22 != 0 (not supported)")
-            if scaled is None:                          # the controller in scaled units (the same at every vertex)
-                AK, BK, CK, DK = (np.asarray(M, float) for M in matrices)
-                w = sc.omega
-                AK, BK, CK = AK / w, BK / np.sqrt(w), CK / np.sqrt(w)
-                BK, CK, DK = BK / sc.sy[None, :], CK / sc.su[:, None], DK / sc.su[:, None] / sc.sy[None, :]
-                scaled = AK, BK, CK, DK
             M, N, SB2 = self._mn_at(p, R, S)
-            if fixed is None:
+            if Ah0 is None:
                 # R, S, M, N do not depend on the rate: only the shift of A^ does
                 A, B2, C2 = d["A"], d["B2"], d["C2"]
                 Ah0 = N @ AK @ M.T + N @ BK @ C2 @ R + SB2 @ CK @ M.T + S @ (A + B2 @ DK @ C2) @ R
@@ -1221,23 +1226,17 @@ class LPVGridController:
                 Th[:nk, nk:] = N @ BK + SB2 @ DK
                 Th[nk:, :nk] = CK @ M.T + DK @ C2 @ R
                 Th[nk:, nk:] = DK
-                fixed = Ah0
-            Th[:nk, :nk] = fixed - self._shift(R, S, dR, dS)
+            Th[:nk, :nk] = Ah0 - self._shift(R, S, dR, dS)
             G = Gam @ Th @ Lam
             lmis.append(_sym(Psi + G + G.T))
         return lmis
-
-    def _shift(self, R, S, dR, dS):
-        """``S R_dot + N M_dot^T`` (:meth:`_MN`) for the fixed factor ``N`` or ``M``."""
-        return -dS @ R if self.fixed == "N" else S @ dR
 
     def _mn_at(self, p, R, S):
         """``(M, N, S B2)`` at ``p`` (:meth:`_MN`; ``R = R(p)``, ``S = S(p)``), computed once per ``p``."""
         key = p.tobytes()
         hit = self._mn_cache.get(key)
         if hit is None:
-            n = R.shape[0]
-            M, N, _ = self._MN(R, S, np.zeros((n, n)), np.zeros((n, n)))
+            M, N = self._factors(R, S)
             hit = self._mn_cache[key] = (M, N, S @ self._ctx.point(p, projections=False).d["B2"])
         return hit
 
