@@ -277,3 +277,27 @@ def test_manipulator_controller_stability_verdict_is_coordinate_free(manip_dk):
     # rel 1e-5: the abscissa is set by a cluster of ~4 loop poles at the W1 pole -0.003, which moves by ~1e-8
     # under rounding (a multiple eigenvalue is sensitive as sqrt(eps))
     assert st2 is st and alpha2 == pytest.approx(alpha, rel=1e-5, abs=1e-9)
+
+
+_FIT_IN_A_FRESH_PROCESS = """
+import hashlib, sys, numpy as np
+from lmicontrol.reproducibility import pin_threads
+pin_threads(1)
+from lmicontrol.synthesis.dk_iteration import DFitOptions, fit_dscale
+case = np.load(sys.argv[1])
+d = fit_dscale(case["omega"], case["magnitude"], 2, weight=case["weight"], options=DFitOptions(n_starts=3))
+print(hashlib.sha256(np.concatenate([d.tf.num[0][0], d.tf.den[0][0]]).tobytes()).hexdigest())
+"""
+
+
+def test_fit_dscale_gives_the_same_bits_in_every_process():
+    # The D-scale fit of the 5th fit of manip_mu_real's D-G-K run (tests/reference/dscale_fit_case.npz).
+    # With MINPACK's lmder (scipy 1.17), 24 of 60 fresh processes returned another fit, 2.3e-8 away
+    # (benchmarks/reproducibility.md): six processes agreed by luck with a chance of about 5 %.
+    import subprocess
+    import sys
+    from pathlib import Path
+    case = Path(__file__).parents[1] / "reference" / "dscale_fit_case.npz"
+    digests = {subprocess.run([sys.executable, "-c", _FIT_IN_A_FRESH_PROCESS, str(case)], check=True,
+                              capture_output=True, text=True).stdout.strip() for _ in range(6)}
+    assert len(digests) == 1, digests

@@ -231,6 +231,34 @@ def _start(layout, logfreqs, zetas):
     return p
 
 
+def _on_fresh_thread(fn, *args, **kwargs):
+    """``fn(*args, **kwargs)`` run on a new thread: its result, or its exception re-raised here.
+
+    Why: MINPACK's ``lmder`` as scipy 1.17 builds it (behind
+    ``least_squares(method="lm")``) returns another local solution for the same
+    inputs in about 40 % of processes when it runs on the main thread, whose
+    stack start is randomized per process; on a new thread (a fresh stack
+    mapping) it returned the same bits in 40 of 40 processes.  The D-K
+    iteration amplifies the difference into a different controller
+    (benchmarks/reproducibility.md).
+    """
+    import threading
+    out = {}
+
+    def run():
+        try:
+            out["value"] = fn(*args, **kwargs)
+        except BaseException as exc:          # re-raised in the caller's thread
+            out["error"] = exc
+
+    worker = threading.Thread(target=run, name="lmicontrol-fit")
+    worker.start()
+    worker.join()
+    if "error" in out:
+        raise out["error"]
+    return out["value"]
+
+
 def fit_dscale(omega, magnitude, order: int, *, weight=None, options: DFitOptions | None = None) -> DScaleFit:
     """Fit a stable, minimum-phase real-rational ``d(s)`` of given order to ``|d(j w)|`` data (thesis 3.6.1, step 4).
 
@@ -274,6 +302,11 @@ def fit_dscale(omega, magnitude, order: int, *, weight=None, options: DFitOption
     -------
     DScaleFit
     """
+    # On a new thread: scipy's MINPACK gives stack-layout-dependent results (see _on_fresh_thread).
+    return _on_fresh_thread(_fit_dscale, omega, magnitude, order, weight=weight, options=options)
+
+
+def _fit_dscale(omega, magnitude, order, *, weight=None, options=None) -> DScaleFit:
     opt = options or DFitOptions()
     omega = np.asarray(omega, float).ravel()
     mag = np.asarray(magnitude, float).ravel()
