@@ -292,8 +292,8 @@ print(hashlib.sha256(np.concatenate([d.tf.num[0][0], d.tf.den[0][0]]).tobytes())
 
 def test_fit_dscale_gives_the_same_bits_in_every_process():
     # The D-scale fit of the 5th fit of manip_mu_real's D-G-K run (tests/reference/dscale_fit_case.npz).
-    # With MINPACK's lmder (scipy 1.17), 24 of 60 fresh processes returned another fit, 2.3e-8 away
-    # (benchmarks/reproducibility.md): six processes agreed by luck with a chance of about 5 %.
+    # With the fit on the main thread, MINPACK's lmder (scipy 1.17) returned another fit, 2.3e-8 away, in
+    # 24 of 60 fresh processes (benchmarks/reproducibility.md): six agreed by luck with a chance of about 5 %.
     import subprocess
     import sys
     from pathlib import Path

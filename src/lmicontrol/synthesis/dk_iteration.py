@@ -235,8 +235,8 @@ def _on_fresh_thread(fn, *args, **kwargs):
     """``fn(*args, **kwargs)`` run on a new thread: its result, or its exception re-raised here.
 
     Why: MINPACK's ``lmder`` as scipy 1.17 builds it (behind
-    ``least_squares(method="lm")``) returns another local solution for the same
-    inputs in about 40 % of processes when it runs on the main thread, whose
+    ``least_squares(method="lm")``) stops at another point, 2.3e-8 away, for the
+    same inputs in about 40 % of processes when it runs on the main thread, whose
     stack start is randomized per process; on a new thread (a fresh stack
     mapping) it returned the same bits in 40 of 40 processes.  The D-K
     iteration amplifies the difference into a different controller
