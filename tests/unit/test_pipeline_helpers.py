@@ -129,3 +129,15 @@ def test_chunks_split_a_sweep_in_order_and_reject_a_bad_size():
     assert chunks(values, 100) == {"00": values}
     with pytest.raises(ConfigError, match="positive integer"):
         chunks(values, 0)
+
+
+def test_on_fresh_thread_returns_the_result_and_reraises_in_the_caller():
+    import threading
+    from lmicontrol.reproducibility import on_fresh_thread
+    caller = threading.get_ident()
+    assert on_fresh_thread(lambda a, b=0: (a + b, threading.get_ident() != caller), 2, b=3) == (5, True)
+
+    def fail():
+        raise ConfigError("bad value")
+    with pytest.raises(ConfigError, match="bad value"):
+        on_fresh_thread(fail)

@@ -63,6 +63,7 @@ from scipy.special import expit
 import control
 
 from ..errors import ConfigError, SolverError, SynthesisError, VerificationError
+from ..reproducibility import on_fresh_thread
 from ..analysis.mu import BlockStructure, MuFrequencyResponse, mu_frequency_response
 from ..analysis.norms import hinf_norm
 from ..analysis.verify import balance_realization, closed_loop, closed_loop_stability, partition_plant
@@ -231,34 +232,6 @@ def _start(layout, logfreqs, zetas):
     return p
 
 
-def _on_fresh_thread(fn, *args, **kwargs):
-    """``fn(*args, **kwargs)`` run on a new thread: its result, or its exception re-raised here.
-
-    Why: MINPACK's ``lmder`` as scipy 1.17 builds it (behind
-    ``least_squares(method="lm")``) stops at another point, 2.3e-8 away, for the
-    same inputs in about 40 % of processes when it runs on the main thread, whose
-    stack start is randomized per process; on a new thread (a fresh stack
-    mapping) it returned the same bits in 40 of 40 processes.  The D-K
-    iteration amplifies the difference into a different controller
-    (benchmarks/reproducibility.md).
-    """
-    import threading
-    out = {}
-
-    def run():
-        try:
-            out["value"] = fn(*args, **kwargs)
-        except BaseException as exc:          # re-raised in the caller's thread
-            out["error"] = exc
-
-    worker = threading.Thread(target=run, name="lmicontrol-fit")
-    worker.start()
-    worker.join()
-    if "error" in out:
-        raise out["error"]
-    return out["value"]
-
-
 def fit_dscale(omega, magnitude, order: int, *, weight=None, options: DFitOptions | None = None) -> DScaleFit:
     """Fit a stable, minimum-phase real-rational ``d(s)`` of given order to ``|d(j w)|`` data (thesis 3.6.1, step 4).
 
@@ -302,8 +275,8 @@ def fit_dscale(omega, magnitude, order: int, *, weight=None, options: DFitOption
     -------
     DScaleFit
     """
-    # On a new thread: scipy's MINPACK gives stack-layout-dependent results (see _on_fresh_thread).
-    return _on_fresh_thread(_fit_dscale, omega, magnitude, order, weight=weight, options=options)
+    # on a new thread: scipy's MINPACK gives stack-layout-dependent results (see on_fresh_thread)
+    return on_fresh_thread(_fit_dscale, omega, magnitude, order, weight=weight, options=options)
 
 
 def _fit_dscale(omega, magnitude, order, *, weight=None, options=None) -> DScaleFit:
